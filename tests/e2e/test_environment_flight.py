@@ -81,9 +81,10 @@ def test_default_nevada_flight_leaves_the_ground_within_the_first_minute(nevada)
         inst.free()
 
 
-@pytest.mark.xfail(strict=True, reason="the physical Nevada environment (the air of the day, "
-                   "the ground's skin cycle) does not float the aerobot: ZP full at 3.8 km by "
-                   "4.1 h, dP_SP 27.7 kPa (docs/environment.md, 'Flights in this environment', "
+@pytest.mark.xfail(strict=True, reason="the physical Nevada environment does not float the "
+                   "aerobot: the morning's rise of the equilibrium superheat (14-16 K, 2.4-2.7 kg "
+                   "of lift against the SP's 0.8 kg/km) takes it to the ZP-full ceiling, 3.8 km "
+                   "by 5.6 h, dP_SP 26.7 kPa (docs/environment.md, 'Flights in this environment', "
                    "says which physics sets the altitude)")
 def test_default_nevada_fmu_left_alone_six_hours_floats(nevada):
     """Issue 7's check: `simulate_fmu` with only `stop_time`."""

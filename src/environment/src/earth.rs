@@ -233,6 +233,19 @@ pub fn longwave_up(eps_g: f64, t_g: f64, e_down_ground: f64) -> f64 {
     eps_g * SIGMA * t_g.powi(4) + (1.0 - eps_g) * e_down_ground
 }
 
+/// Upwelling longwave at a height above the ground [W/m2]: the ground's `e_up_ground`
+/// through the air layer between, as a grey slab at its mean temperature `t_layer`
+/// (docs/environment.md, "Longwave"). The slab's emissivity is the one the downwelling
+/// model implies: the ground sees the sky's flux at the aerobot's level `e_down_z`
+/// through the slab, plus the slab's own emission, `e_down_ground = eps sigma T^4 + (1 -
+/// eps) e_down_z`, so `eps = (e_down_ground - e_down_z)/(sigma T^4 - e_down_z)`, in 0..1.
+/// The slab passes `(1 - eps)` of the ground's flux up and emits `eps sigma T^4`.
+pub fn longwave_up_through_layer(e_up_ground: f64, e_down_ground: f64, e_down_z: f64, t_layer: f64) -> f64 {
+    let b = SIGMA * t_layer.powi(4);
+    let eps = if b > e_down_z { ((e_down_ground - e_down_z) / (b - e_down_z)).clamp(0.0, 1.0) } else { 0.0 };
+    (1.0 - eps) * e_up_ground + eps * b
+}
+
 /// Power-law wind profile factor `((z - z_ground)/z_ref)^alpha` (Hellmann); 1 for
 /// `alpha = 0` at every height (the constant default), 0 at and below the ground
 /// otherwise.
@@ -398,6 +411,26 @@ mod tests {
         assert!(night.log_pressure_ratio(1300.0, 284.7, 299.7, tf(1500.0), g, r) > 0.0);
         // inverse_integral: the isothermal limit.
         assert!((inverse_integral(0.0, 100.0, 300.0, 300.0) - 100.0 / 300.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn upwelling_through_a_grey_slab() {
+        let b = SIGMA * 290f64.powi(4);
+        // No layer (the aerobot at the ground: the two downwelling fluxes are one): the
+        // ground's flux unchanged.
+        assert_eq!(longwave_up_through_layer(600.0, 340.0, 340.0, 290.0), 600.0);
+        // Closed form: the sky at 273 W/m2 above, 340 at the ground, slab at 290 K:
+        // eps = 67/(b - 273), passing (1 - eps) of 600 and emitting eps b.
+        let eps = 67.0 / (b - 273.0);
+        let up = longwave_up_through_layer(600.0, 340.0, 273.0, 290.0);
+        assert!((up - ((1.0 - eps) * 600.0 + eps * b)).abs() < 1e-9, "{up}");
+        assert!(up < 600.0 && up > b);
+        // A black slab (the ground sees only its emission) passes nothing of the ground.
+        assert!((longwave_up_through_layer(600.0, b, 0.0, 290.0) - b).abs() < 1e-9);
+        // Inconsistent inputs stay within the two limits (eps clamped to 0..1).
+        assert_eq!(longwave_up_through_layer(600.0, 200.0, 273.0, 290.0), 600.0);
+        assert!((longwave_up_through_layer(600.0, 900.0, 273.0, 290.0) - b).abs() < 1e-9);
+        assert_eq!(longwave_up_through_layer(600.0, 340.0, 500.0, 290.0), 600.0);
     }
 
     #[test]

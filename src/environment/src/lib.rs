@@ -487,7 +487,16 @@ impl Environment {
                     rise,
                     set,
                 );
-                s.e_ir_up = earth::longwave_up(p.ground_emissivity, t_g, down_g);
+                // The ground's emission through the air below the aerobot, at the layer's
+                // mid-height temperature ("Longwave").
+                let z_mid = 0.5 * (z.max(p.z_ground) + p.z_ground);
+                let t_layer = self.boundary_layer_air(&bl, z_mid, &self.atmosphere.at(z_mid)?)?.t;
+                s.e_ir_up = earth::longwave_up_through_layer(
+                    earth::longwave_up(p.ground_emissivity, t_g, down_g),
+                    down_g,
+                    s.e_ir_down,
+                    t_layer,
+                );
                 let f = earth::wind_profile_factor(z, p.z_ground, p.wind_z_ref, p.wind_shear_exponent);
                 s.wind_east = p.wind_east * f;
                 s.wind_north = p.wind_north * f;
@@ -553,6 +562,22 @@ mod tests {
             assert!(s.e_ir_down < last, "z {z}: {} !< {last}", s.e_ir_down);
             last = s.e_ir_down;
         }
+    }
+
+    #[test]
+    fn upwelling_longwave_falls_through_the_air_above_a_warm_ground() {
+        // Late morning: the ground (about 320 K) warmer than the air above it, so the air
+        // between absorbs more of the ground's flux than it emits, and more the thicker it is.
+        let e = env(Params::nevada());
+        let t = 6.0 * 3600.0;
+        let ground = e.sample(t, 1300.0, 40.87, -119.06).unwrap().e_ir_up;
+        let mut last = ground;
+        for z in [1800.0, 2400.0, 3000.0, 4000.0] {
+            let up = e.sample(t, z, 40.87, -119.06).unwrap().e_ir_up;
+            assert!(up < last, "z {z}: {up} !< {last}");
+            last = up;
+        }
+        assert!(last > 0.7 * ground, "{last} of {ground}");
     }
 
     #[test]
