@@ -87,6 +87,8 @@ class Instance:
             self.fmu.setReal([v.valueReference], [float(value)])
         elif v.type == "Boolean":
             self.fmu.setBoolean([v.valueReference], [bool(value)])
+        elif v.type == "String":
+            self.fmu.setString([v.valueReference], [str(value)])
         else:
             self.fmu.setInteger([v.valueReference], [int(value)])
 
@@ -116,11 +118,14 @@ def initialize(inst, conns, get, set_):
 
 
 def fly(ssp, targets, stop, step, record=("aerobot.z", "aerobot.dP_SP", "aerobot.P_SP", "controller.vent_cmd",
-                                            "controller.pump_cmd", "controller.mode")):
-    """Flies the SSP's system with a plain Gauss-Seidel loop; returns a structured array."""
+                                            "controller.pump_cmd", "controller.mode"), overrides=None):
+    """Flies the SSP's system with a plain Gauss-Seidel loop; returns a structured array.
+    overrides {component: {name: value}} are set after the SSD's bindings."""
     comps, conns = read_system(ssp)
     tmp = extract(str(ssp))
-    inst = {n: Instance(n, str(pathlib.Path(tmp) / c["source"]), c["bindings"], 0.0) for n, c in comps.items()}
+    inst = {n: Instance(n, str(pathlib.Path(tmp) / c["source"]),
+                        {**c["bindings"], **{k: (None, v) for k, v in (overrides or {}).get(n, {}).items()}}, 0.0)
+            for n, c in comps.items()}
     # Evaluation order: aerobot outputs feed the environment and the controller first.
     order = [n for n in ("aerobot", "environment", "controller") if n in inst]
     initialize(inst, conns, lambda i, n: i.get(n), lambda i, n, v: i.set(n, v))
@@ -210,13 +215,24 @@ def main(argv=None):
     ap.add_argument("--environment", action="store_true", help="fly <flight>-closed-loop.ssp (with environment.fmu)")
     ap.add_argument("--ssp", help="the SSP file (default target/ssp/<flight>-hold.ssp or -closed-loop.ssp)")
     ap.add_argument("--stop", type=float)
+    ap.add_argument("--targets", help="the target sequence as t:z pairs [s:m], e.g. 0:1800,7200:2300 "
+                    "(default: the flight's own)")
+    ap.add_argument("--start-utc", help="Earth: the UTC at time 0 for the aerobot and the environment "
+                    "(ISO 8601; default the preset's, sunrise of 16 July 2022)")
     ap.add_argument("--out")
     a = ap.parse_args(argv)
-    f = FLIGHTS[a.flight]
+    f = dict(FLIGHTS[a.flight])
+    if a.targets:
+        f["targets"] = [tuple(float(x) for x in pair.split(":")) for pair in a.targets.split(",")]
     ssp = a.ssp or f"target/ssp/{a.flight}-{'closed-loop' if a.environment else 'hold'}.ssp"
     out = pathlib.Path(a.out or f"out/closed-loop-{a.flight}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    r = fly(ssp, f["targets"], a.stop or f["stop"], f["step"])
+    overrides = {}
+    if a.start_utc:
+        overrides = {"aerobot": {"start_utc": a.start_utc}}
+        if a.environment:
+            overrides["environment"] = {"start_utc": a.start_utc}
+    r = fly(ssp, f["targets"], a.stop or f["stop"], f["step"], overrides=overrides)
     np.savetxt(str(out) + ".csv", r, delimiter=",", header=",".join(r.dtype.names), comments="")
     comps, _ = read_system(ssp)
     deadband = comps["controller"]["bindings"]["deadband"][1]

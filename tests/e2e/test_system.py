@@ -180,3 +180,20 @@ def test_venus_target_sequence_plain_loop_and_libcosim(kind):
     t, z = cosim_ssp(path, f["stop"], f["step"], targets=f["targets"])
     report(f"venus-{kind}, libcosim {f['step']:g} s", t, z, f["targets"], f["stop"])
     assert_held(t, z, f["targets"], f["stop"], deadband, f"venus-{kind}, libcosim")
+
+
+def test_nevada_holds_a_target_sequence_from_local_noon():
+    """The Nevada prototype cannot hold a target below its ceiling through the morning
+    (docs/system.md); launched at local noon, when the ZP gas's superheat falls, the plain
+    loop holds 1.8 km and then 2.3 km within the 100 m deadband, and the SP gauge stays
+    between the controller's limits."""
+    path = ssp("nevada", "hold")
+    targets = [(0.0, 1800.0), (7200.0, 2300.0)]
+    stop = 12600.0
+    r = closed_loop.fly(path, targets, stop, 1.0,
+                        overrides={"aerobot": {"start_utc": "2022-07-16T19:45:00Z"}})
+    deadband = bindings(path)["controller"]["bindings"]["deadband"][1]
+    report("nevada-hold from noon, plain loop", r["time"], r["aerobot.z"], targets, stop)
+    assert_held(r["time"], r["aerobot.z"], targets, stop, deadband, "nevada-hold from noon, plain loop")
+    assert r["aerobot.dP_SP"].max() < 14000.0
+    assert r["controller.vent_cmd"].max() > 0.0 and r["controller.pump_cmd"].max() > 0.0
