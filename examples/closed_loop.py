@@ -31,11 +31,13 @@ NS = {
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
 }
 
-# Target sequences (start time [s], target [m]) and communication steps [s]: the Nevada
-# prototype at its ZP-full float (3.85 km; its two pumps cannot hold it lower against the
-# lift of the sun, docs/system.md), the Venus design across its 52-62 km band.
+# Target sequences (time [s after the SSD's DefaultExperiment start], target [m]) and
+# communication steps [s]: the Nevada prototype released at local noon (the SSD's start:
+# its two pumps cannot hold it through the morning's warming, and the afternoon's cooling
+# spends the SP's reserve in about 3.5 h, docs/system.md), the Venus design across its
+# 52-62 km band.
 FLIGHTS = {
-    "nevada": dict(targets=[(0.0, 3800.0)], stop=2.0 * 3600, step=1.0),
+    "nevada": dict(targets=[(0.0, 1800.0), (7200.0, 2300.0)], stop=12600.0, step=1.0),
     "venus": dict(targets=[(0.0, 55000.0), (6 * 3600.0, 57000.0), (12 * 3600.0, 54000.0)], stop=18 * 3600.0, step=60.0),
 }
 
@@ -46,6 +48,13 @@ def target_at(targets, t):
         if t >= t0:
             z = z0
     return z
+
+
+def experiment(ssp):
+    """The SSD's DefaultExperiment (start, stop) [s]."""
+    with zipfile.ZipFile(ssp) as z:
+        e = ET.fromstring(z.read("SystemStructure.ssd")).find("ssd:DefaultExperiment", NS)
+    return float(e.get("startTime", 0.0)), float(e.get("stopTime"))
 
 
 def read_system(ssp):
@@ -118,14 +127,13 @@ def initialize(inst, conns, get, set_):
 
 
 def fly(ssp, targets, stop, step, record=("aerobot.z", "aerobot.dP_SP", "aerobot.P_SP", "controller.vent_cmd",
-                                            "controller.pump_cmd", "controller.mode"), overrides=None):
-    """Flies the SSP's system with a plain Gauss-Seidel loop; returns a structured array.
-    overrides {component: {name: value}} are set after the SSD's bindings."""
+                                            "controller.pump_cmd", "controller.mode")):
+    """Flies the SSP's system with a plain Gauss-Seidel loop from the SSD's start time for
+    `stop` seconds; returns a structured array whose time is seconds since that start."""
     comps, conns = read_system(ssp)
+    start = experiment(ssp)[0]
     tmp = extract(str(ssp))
-    inst = {n: Instance(n, str(pathlib.Path(tmp) / c["source"]),
-                        {**c["bindings"], **{k: (None, v) for k, v in (overrides or {}).get(n, {}).items()}}, 0.0)
-            for n, c in comps.items()}
+    inst = {n: Instance(n, str(pathlib.Path(tmp) / c["source"]), c["bindings"], start) for n, c in comps.items()}
     # Evaluation order: aerobot outputs feed the environment and the controller first.
     order = [n for n in ("aerobot", "environment", "controller") if n in inst]
     initialize(inst, conns, lambda i, n: i.get(n), lambda i, n, v: i.set(n, v))
@@ -142,7 +150,7 @@ def fly(ssp, targets, stop, step, record=("aerobot.z", "aerobot.dP_SP", "aerobot
                         inst[name].set(e_c, inst[s_el].get(s_c))
             rows.append((t, zt) + tuple(inst[r.split(".")[0]].get(r.split(".")[1]) for r in record))
             for name in order:
-                inst[name].fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                inst[name].fmu.doStep(currentCommunicationPoint=start + t, communicationStepSize=step)
             k += 1
             t = k * step
     finally:
@@ -166,7 +174,8 @@ def fmpy_parameter_set(ssp):
 
 
 def fmpy_simulate_ssp(ssp, stop, step, **kw):
-    """fmpy's SSP master with the SSD's bindings and an initialization exchange. fmpy
+    """fmpy's SSP master from the SSD's start time for `stop` seconds (the result's time is
+    seconds since that start), with the SSD's bindings and an initialization exchange. fmpy
     initializes each FMU alone and starts every connector at 0.0: the aerobot would start
     from its own start atmosphere (then jump to the environment's at the first step) and
     read P_atm_in = T_atm_in = 0 on the first step (docs/system.md). Here every FMU stays in
@@ -203,8 +212,12 @@ def fmpy_simulate_ssp(ssp, stop, step, **kw):
                         k.value = sim.get_value(c, k.name)
 
     sim.instantiate_fmu = instantiate
+    start = experiment(ssp)[0]
     try:
-        return sim.simulate_ssp(str(ssp), stop_time=stop, step_size=step, parameter_set=fmpy_parameter_set(ssp), **kw)
+        r = sim.simulate_ssp(str(ssp), start_time=start, stop_time=start + stop, step_size=step,
+                             parameter_set=fmpy_parameter_set(ssp), **kw)
+        r["time"] -= start
+        return r
     finally:
         sim.instantiate_fmu = original
 
@@ -217,8 +230,6 @@ def main(argv=None):
     ap.add_argument("--stop", type=float)
     ap.add_argument("--targets", help="the target sequence as t:z pairs [s:m], e.g. 0:1800,7200:2300 "
                     "(default: the flight's own)")
-    ap.add_argument("--start-utc", help="Earth: the UTC at time 0 for the aerobot and the environment "
-                    "(ISO 8601; default the preset's, sunrise of 16 July 2022)")
     ap.add_argument("--out")
     a = ap.parse_args(argv)
     f = dict(FLIGHTS[a.flight])
@@ -227,12 +238,7 @@ def main(argv=None):
     ssp = a.ssp or f"target/ssp/{a.flight}-{'closed-loop' if a.environment else 'hold'}.ssp"
     out = pathlib.Path(a.out or f"out/closed-loop-{a.flight}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    overrides = {}
-    if a.start_utc:
-        overrides = {"aerobot": {"start_utc": a.start_utc}}
-        if a.environment:
-            overrides["environment"] = {"start_utc": a.start_utc}
-    r = fly(ssp, f["targets"], a.stop or f["stop"], f["step"], overrides=overrides)
+    r = fly(ssp, f["targets"], a.stop or f["stop"], f["step"])
     np.savetxt(str(out) + ".csv", r, delimiter=",", header=",".join(r.dtype.names), comments="")
     comps, _ = read_system(ssp)
     deadband = comps["controller"]["bindings"]["deadband"][1]

@@ -365,7 +365,11 @@ pub struct Flight {
     pub deadband: f64,
     pub lead_time: f64,
     pub z_target: f64,
-    pub stop_time: f64,
+    /// The default experiment's start [s after the aerobot preset's time 0, `start_utc`
+    /// on Earth]: the release time of the system's flight.
+    pub start_time: f64,
+    /// The default experiment's length [s].
+    pub duration: f64,
     /// The communication step a master gets from the SSD [s] (docs/system.md).
     pub step_size: f64,
 }
@@ -380,8 +384,11 @@ pub const FLIGHTS: &[Flight] = &[
         planet: "Earth",
         deadband: 100.0,
         lead_time: 600.0,
-        z_target: 3800.0,
-        stop_time: 7200.0,
+        // Released at 19:45 UTC, 7 h after the preset's sunrise (about 11.7 h local solar
+        // time): the morning's warming outruns the prototype's pumps (docs/system.md).
+        z_target: 1800.0,
+        start_time: 7.0 * 3600.0,
+        duration: 12600.0,
         step_size: 1.0,
     },
     Flight {
@@ -393,7 +400,8 @@ pub const FLIGHTS: &[Flight] = &[
         deadband: 500.0,
         lead_time: 1200.0,
         z_target: 57000.0,
-        stop_time: 86400.0,
+        start_time: 0.0,
+        duration: 86400.0,
         step_size: 60.0,
     },
 ];
@@ -437,7 +445,7 @@ pub fn hold_system(root: &Path, fmu_dir: &Path, flight: &Flight) -> Result<Syste
         ],
         connections: loop_connections(),
         inputs: Vec::new(),
-        experiment: (0.0, flight.stop_time),
+        experiment: (flight.start_time, flight.start_time + flight.duration),
         step_size: flight.step_size,
     })
 }
@@ -480,7 +488,7 @@ pub fn closed_loop_system(root: &Path, fmu_dir: &Path, flight: &Flight) -> Resul
         ],
         connections,
         inputs: Vec::new(),
-        experiment: (0.0, flight.stop_time),
+        experiment: (flight.start_time, flight.start_time + flight.duration),
         step_size: flight.step_size,
     })
 }

@@ -27,10 +27,9 @@ log_output_level(CosimLogLevel.ERROR)
 SSP_DIR = FMU_DIR.parent / "ssp"
 CONTROLLER_FMU = FMU_DIR / "controller.fmu"
 
-# (flight, stop [s], step [s]): the SSP's default target held for this long. Nevada: from
-# the dawn launch the aerobot sits in the cold surface inversion until about 1 h even with
-# the vent open (docs/environment.md, "Air"), and reaches the 3.8 km target at about 1.7 h.
-HOLD = {"nevada": (4 * 3600.0, 1.0), "venus": (12 * 3600.0, 60.0)}
+# (flight, stop [s], step [s]): the SSP's default target held for this long from the SSD's
+# start (Nevada: released at local noon, docs/system.md).
+HOLD = {"nevada": (2 * 3600.0, 1.0), "venus": (12 * 3600.0, 60.0)}
 SETTLE = 0.5  # the last half of each target's interval counts as settled
 
 
@@ -123,7 +122,9 @@ def test_libcosim_takes_the_ssds_step(flight, kind):
     assert steps == [HOLD[flight][1]] == [closed_loop.FLIGHTS[flight]["step"]], steps
     ex = CosimExecution.from_ssp_file(str(path))
     assert ex.step()
-    assert ex.status().current_time == int(round(steps[0] * 1e9))
+    # libcosim also starts at the SSD's DefaultExperiment start.
+    start = closed_loop.experiment(path)[0]
+    assert ex.status().current_time == int(round((start + steps[0]) * 1e9))
 
 
 def test_controller_fmu_validates():
@@ -163,37 +164,27 @@ def test_ssp_in_fmpy_libcosim_and_the_plain_loop(flight, kind):
 
 
 @pytest.mark.parametrize("kind", ["hold", "closed-loop"])
-def test_venus_target_sequence_plain_loop_and_libcosim(kind):
-    """The Venus target sequence 55 -> 57 -> 54 km in both systems, plain loop and libcosim,
-    both at the flight's communication step (60 s). libcosim (Jacobi) delivers the
-    controller's commands, and on venus-closed-loop the environment's outputs, a step
-    late; the controller's filtered rate estimate (rate_time_constant) keeps that from
-    becoming a pump/vent limit cycle (docs/controller.md, "Step size and coupling": with
-    the one-step difference libcosim started 45 transfers in the last 3 h of the 54 km
-    target, up to 488 m off at 60 s, 644 m at 120 s)."""
-    path = ssp("venus", kind)
-    f = closed_loop.FLIGHTS["venus"]
+@pytest.mark.parametrize("flight", sorted(HOLD))
+def test_target_sequence_plain_loop_and_libcosim(flight, kind):
+    """The flight's target sequence (examples/closed_loop.py FLIGHTS) in both systems,
+    plain loop and libcosim, both at the flight's communication step: Venus 55 -> 57 ->
+    54 km at 60 s, Nevada 1.8 -> 2.3 km from local noon at 1 s (the SP gauge inside the
+    controller's limits, both transfers used). libcosim (Jacobi) delivers the controller's
+    commands, and on the closed loops the environment's outputs, a step late; the
+    controller's filtered rate estimate (rate_time_constant) keeps that from becoming a
+    pump/vent limit cycle (docs/controller.md, "Step size and coupling": with the one-step
+    difference libcosim started 45 transfers in the last 3 h of Venus's 54 km target, up to
+    488 m off at 60 s, 644 m at 120 s)."""
+    path = ssp(flight, kind)
+    f = closed_loop.FLIGHTS[flight]
     deadband = bindings(path)["controller"]["bindings"]["deadband"][1]
     r = closed_loop.fly(path, f["targets"], f["stop"], f["step"])
-    assert_held(r["time"], r["aerobot.z"], f["targets"], f["stop"], deadband, f"venus-{kind}, plain loop")
-    report(f"venus-{kind}, plain loop {f['step']:g} s", r["time"], r["aerobot.z"], f["targets"], f["stop"])
-    t, z = cosim_ssp(path, f["stop"], f["step"], targets=f["targets"])
-    report(f"venus-{kind}, libcosim {f['step']:g} s", t, z, f["targets"], f["stop"])
-    assert_held(t, z, f["targets"], f["stop"], deadband, f"venus-{kind}, libcosim")
-
-
-def test_nevada_holds_a_target_sequence_from_local_noon():
-    """The Nevada prototype cannot hold a target below its ceiling through the morning
-    (docs/system.md); launched at local noon, when the ZP gas's superheat falls, the plain
-    loop holds 1.8 km and then 2.3 km within the 100 m deadband, and the SP gauge stays
-    between the controller's limits."""
-    path = ssp("nevada", "hold")
-    targets = [(0.0, 1800.0), (7200.0, 2300.0)]
-    stop = 12600.0
-    r = closed_loop.fly(path, targets, stop, 1.0,
-                        overrides={"aerobot": {"start_utc": "2022-07-16T19:45:00Z"}})
-    deadband = bindings(path)["controller"]["bindings"]["deadband"][1]
-    report("nevada-hold from noon, plain loop", r["time"], r["aerobot.z"], targets, stop)
-    assert_held(r["time"], r["aerobot.z"], targets, stop, deadband, "nevada-hold from noon, plain loop")
-    assert r["aerobot.dP_SP"].max() < 14000.0
+    assert_held(r["time"], r["aerobot.z"], f["targets"], f["stop"], deadband, f"{flight}-{kind}, plain loop")
+    report(f"{flight}-{kind}, plain loop {f['step']:g} s", r["time"], r["aerobot.z"], f["targets"], f["stop"])
+    limits = bindings(path)["controller"]["bindings"]
+    assert r["aerobot.dP_SP"].max() <= limits["dP_SP_max"][1] * 1.05
     assert r["controller.vent_cmd"].max() > 0.0 and r["controller.pump_cmd"].max() > 0.0
+    t, z = cosim_ssp(path, f["stop"], f["step"], targets=f["targets"])
+    report(f"{flight}-{kind}, libcosim {f['step']:g} s", t, z, f["targets"], f["stop"])
+    assert_held(t, z, f["targets"], f["stop"], deadband, f"{flight}-{kind}, libcosim")
+
