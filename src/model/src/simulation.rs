@@ -44,7 +44,7 @@ use crate::environment::EnvironmentModel;
 use crate::gas::{Gas, HELIUM};
 use crate::heat::{self, GasProps, HeatInput, Irradiance};
 use crate::integrator::{Dopri5, IntegratorError, Options, ShortMethod};
-use crate::shape::{ShapeDesign, ShapeError, ShapeLoad, ShapeModel, ShapeOutput, ShapeRange};
+use crate::shape::{ShapeDesign, ShapeError, ShapeFields, ShapeLoad, ShapeModel, ShapeOutput, ShapeRange};
 use crate::thermal::{self, GasFlows, GasInventory, GasState, Modes};
 use crate::transfer::{self, GasTransfer, TransferHardware, TransferState};
 use crate::vars::{Inputs, Outputs, Params, ThermalInit};
@@ -578,6 +578,20 @@ pub struct Evaluation {
     pub local_solar_time: f64,
 }
 
+/// What a right-hand-side evaluation computes beyond the forces, the gas state and the flows.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Purpose {
+    /// Everything, every shape output included ([`Simulation::evaluation`]).
+    Full,
+    /// The state's rates (the integrator, the steady state, the force at rest): of the
+    /// shape only what the heat balance and the drag read ([`ShapeFields::Thermal`]; the
+    /// others are NaN in this private evaluation).
+    Rates,
+    /// The outputs, which read the forces, gas state, flows and A_top, A_side: the shape as
+    /// for `Rates`, no heat flows (Eqs. 19-25); the six temperature rates of `dy` are NaN.
+    Outputs,
+}
+
 /// The read-only context of a right-hand-side evaluation.
 struct Ctx<'a> {
     p: &'a Params,
@@ -663,20 +677,18 @@ impl Ctx<'_> {
         }
     }
 
-    /// The full right-hand side with everything derived on the way.
+    /// The right-hand side for the state's rates ([`Purpose::Rates`]).
     fn evaluate(&self, modes: Modes, y: &[f64; N], t: f64) -> Result<Evaluation, RhsError> {
-        self.evaluate_with(modes, y, t, true)
+        self.evaluate_with(modes, y, t, Purpose::Rates)
     }
 
-    /// [`Ctx::evaluate`]; without `temperature_rates` the heat flows (Eqs. 19-25) are
-    /// skipped and the six temperature rates of `dy` are NaN (for the outputs, which read
-    /// everything else: forces, gas state, shape, flows).
+    /// The right-hand side with everything derived on the way that `purpose` needs.
     fn evaluate_with(
         &self,
         modes: Modes,
         y: &[f64; N],
         t: f64,
-        temperature_rates: bool,
+        purpose: Purpose,
     ) -> Result<Evaluation, RhsError> {
         self.check_state(y)?;
         let p = self.p;
@@ -709,13 +721,9 @@ impl Ctx<'_> {
             // mode may overshoot V_max by the event tolerance within a step.)
             self.shape.full_output()
         } else {
-            self.shape.eval(&ShapeLoad {
-                v_total,
-                rho_atm: atm.rho,
-                rho_zp_gas: gs.rho_zp,
-                m_sp_gas: y[MSP],
-                g,
-            })?
+            let load = ShapeLoad { v_total, rho_atm: atm.rho, rho_zp_gas: gs.rho_zp, m_sp_gas: y[MSP], g };
+            let fields = if purpose == Purpose::Full { ShapeFields::All } else { ShapeFields::Thermal };
+            self.shape.eval_fields(&load, fields)?
         };
 
         // Pump and vent (Eqs. 3-5, 16-18). Eq. 17 with P_SP/P_ZP (module docs of transfer).
@@ -727,7 +735,7 @@ impl Ctx<'_> {
         let speed = (v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1] + v_rel[2] * v_rel[2]).sqrt();
 
         let mut dy = [0.0; N];
-        if temperature_rates {
+        if purpose != Purpose::Outputs {
             // Heat transfer (Eqs. 20-25).
             let props = |gas: &Gas, t: f64, rho: f64| {
                 let (mu, k) = gas.transport_at(t);
@@ -1660,13 +1668,13 @@ impl Simulation {
 
     /// The full right-hand-side evaluation at the current time (forces, flows, shape).
     pub fn evaluation(&self) -> Result<Evaluation, RhsError> {
-        self.ctx().evaluate(self.core.modes, &self.core.y, self.core.t)
+        self.ctx().evaluate_with(self.core.modes, &self.core.y, self.core.t, Purpose::Full)
     }
 
     fn compute_outputs(&self) -> Result<Outputs, RhsError> {
         let y = &self.core.y;
         let modes = self.core.modes;
-        let e = self.ctx().evaluate_with(modes, y, self.core.t, false)?;
+        let e = self.ctx().evaluate_with(modes, y, self.core.t, Purpose::Outputs)?;
         let gs = e.gas;
         let (dp_sp, dp_zp) = gauge_pressures(&gs, e.atm.p);
         let o = Outputs {

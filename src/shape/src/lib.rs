@@ -45,4 +45,4 @@ pub use error::ShapeError;
 pub use inflated::{InflatedGeometry, MeridianPoint};
 pub use necked::{NeckSolution, NeckUnknowns};
 pub use store::{seal, TableKey, TABLE_FORMAT_VERSION};
-pub use table::{ShapeModel, ShapeRange, TableStats, BVP_STEPS};
+pub use table::{ShapeFields, ShapeModel, ShapeRange, TableStats, BVP_STEPS};

@@ -130,6 +130,21 @@ impl Axis {
     }
 }
 
+/// The packed values [`ShapeFields::Thermal`] interpolates.
+const THERMAL_FIELDS: [usize; 6] = [I_BETA, I_RMAX, I_ASIDE, I_A3, I_A4, I_SW];
+
+/// Which outputs a shape evaluation computes ([`ShapeModel::eval_fields`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeFields {
+    /// Every output ([`ShapeModel::eval`]).
+    All,
+    /// What the heat balance and the drag read: the node areas and film masses, A_top,
+    /// A_side, r_max, beta, s_widest and the convective lengths. Above the table's floor the
+    /// interpolant skips z_p, s_l and the height (NaN) and the branch-gap test (`bridged`
+    /// false): a third fewer interpolated values.
+    Thermal,
+}
+
 /// A load's first node and spline weights on the two load axes (x = ln rho_diff, y = M_net).
 #[derive(Clone, Copy)]
 struct LoadPoint {
@@ -530,9 +545,22 @@ impl ShapeModel {
         LoadPoint { sx, wx, sy, wy }
     }
 
-    /// A per-load-column value interpolated over the load axes at the load `lp`.
-    fn col_at(&self, col: &[f64], lp: &LoadPoint) -> f64 {
-        self.col_at_by(|c| col[c], lp)
+    /// [`ShapeModel::col_at`] of several per-column values in one pass (each the same sum).
+    #[inline]
+    fn cols_at<const K: usize>(&self, cols: [&[f64]; K], lp: &LoadPoint) -> [f64; K] {
+        let LoadPoint { sx, wx, sy, wy } = *lp;
+        let mut v = [0.0; K];
+        for (a, &wa) in wx.iter().enumerate() {
+            for (b, &wb) in wy.iter().enumerate() {
+                if wa * wb != 0.0 {
+                    let c = (sx + a).min(self.t.ax.n - 1) * self.t.ay.n + (sy + b).min(self.t.ay.n - 1);
+                    for k in 0..K {
+                        v[k] += wa * wb * cols[k][c];
+                    }
+                }
+            }
+        }
+        v
     }
 
     /// [`ShapeModel::col_at`] of a per-column value given by `f(column)`.
@@ -624,13 +652,20 @@ impl ShapeModel {
     /// "Necked regime"), clamped below its range. Errors for invalid inputs and loads
     /// outside the table's range only.
     pub fn eval(&self, load: &ShapeLoad) -> Result<ShapeOutput, ShapeError> {
+        self.eval_fields(load, ShapeFields::All)
+    }
+
+    /// [`ShapeModel::eval`] of the outputs `fields` asks for: with [`ShapeFields::Thermal`]
+    /// the fields it names are those of `eval` to the bit, the others NaN (and `bridged`
+    /// false) above the table's floor; below it every field is computed.
+    pub fn eval_fields(&self, load: &ShapeLoad, fields: ShapeFields) -> Result<ShapeOutput, ShapeError> {
         let (rho_diff, m_net) = self.load_coords(load)?;
         let v_max = self.v_max();
         if load.v_total >= v_max {
             return Ok(self.t.full);
         }
         let lp = self.load_point(rho_diff, m_net);
-        let v_lo = self.col_at(&self.t.v_lo, &lp);
+        let [v_lo, v_ref] = self.cols_at([&self.t.v_lo, &self.t.v_ref], &lp);
         if load.v_total < v_lo {
             // tau = 1 is exactly fill_coord(v_lo): the floor shape equals the table's value
             // at v_lo, so the extension starts continuously.
@@ -640,10 +675,22 @@ impl ShapeModel {
             }
             return Ok(self.low_fill(&floor, rho_diff, m_net, load.v_total, v_lo));
         }
-        let tau = fill_coord(load.v_total, v_lo, self.col_at(&self.t.v_ref, &lp), v_max);
-        let mut out = self.unpack(&self.interp_at(&lp, tau), load.v_total);
-        out.bridged = self.in_gap(&lp, load.v_total);
-        Ok(out)
+        let tau = fill_coord(load.v_total, v_lo, v_ref, v_max);
+        Ok(match fields {
+            ShapeFields::All => {
+                let mut out = self.unpack(&self.interp_at(&lp, tau), load.v_total);
+                out.bridged = self.in_gap(&lp, load.v_total);
+                out
+            }
+            ShapeFields::Thermal => {
+                let v = self.interp_fields(&lp, tau, THERMAL_FIELDS);
+                let mut packed = [f64::NAN; NV];
+                for (k, &i) in THERMAL_FIELDS.iter().enumerate() {
+                    packed[i] = v[k];
+                }
+                self.unpack(&packed, load.v_total)
+            }
+        })
     }
 
     /// True inside the (interpolated) branch gap of the load: the table bridges it.
@@ -651,8 +698,7 @@ impl ShapeModel {
         if self.t.gap_lo.len() != self.t.v_lo.len() {
             return false;
         }
-        let lo = self.col_at(&self.t.gap_lo, lp);
-        let hi = self.col_at(&self.t.gap_hi, lp);
+        let [lo, hi] = self.cols_at([&self.t.gap_lo, &self.t.gap_hi], lp);
         v_total > lo && v_total < hi
     }
 
@@ -785,10 +831,18 @@ impl ShapeModel {
     /// Table interpolant of the packed values at the load `lp` and fill coordinate `tau`.
     #[inline]
     fn interp_at(&self, lp: &LoadPoint, tau: f64) -> [f64; NV] {
+        self.interp_fields(lp, tau, [I_BETA, I_ZP, I_SL, I_RMAX, I_ASIDE, I_A3, I_A4, I_SW, I_H])
+    }
+
+    /// The table interpolant of the packed values `fields` (in that order) at the load `lp`
+    /// and fill coordinate `tau`: each one the same sum in the same order, whichever the
+    /// other fields.
+    #[inline(always)]
+    fn interp_fields<const K: usize>(&self, lp: &LoadPoint, tau: f64, fields: [usize; K]) -> [f64; K] {
         let LoadPoint { sx, wx, sy, wy } = *lp;
         let (st, wt) = self.t.at.weights(tau);
         let (nx, ny, nt) = (self.t.ax.n, self.t.ay.n, self.t.at.n);
-        let mut acc = [0.0; NV];
+        let mut acc = [0.0; K];
         for (a, &wa) in wx.iter().enumerate() {
             if wa == 0.0 {
                 continue;
@@ -807,8 +861,8 @@ impl ShapeModel {
                         continue;
                     }
                     let node = &self.t.data[base + (st + c).min(nt - 1)];
-                    for k in 0..NV {
-                        acc[k] += w * node[k];
+                    for k in 0..K {
+                        acc[k] += w * node[fields[k]];
                     }
                 }
             }
