@@ -27,6 +27,7 @@ pub struct MeridianPoint {
 
 /// Sphere-cone-sphere meridian of the fully inflated ZP envelope.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "StoredGeometry", into = "StoredGeometry")]
 pub struct InflatedGeometry {
     r_b: f64,
     r_t: f64,
@@ -43,6 +44,47 @@ pub struct InflatedGeometry {
     z2: f64,
     /// Height of the upper sphere's centre.
     z_ct: f64,
+    /// Surface area below the lower tangent point, below the upper one and of the whole
+    /// meridian [m2]: derived from the fields above (not stored), so that
+    /// [`InflatedGeometry::area_below`], evaluated in every right-hand side through the film
+    /// masses, does not recompute them.
+    areas: [f64; 3],
+}
+
+/// The stored form of [`InflatedGeometry`]: its fields without the derived areas.
+#[derive(Clone, Serialize, Deserialize)]
+struct StoredGeometry {
+    r_b: f64,
+    r_t: f64,
+    alpha: f64,
+    s1: f64,
+    s2: f64,
+    s_eq: f64,
+    s_top: f64,
+    z1: f64,
+    z2: f64,
+    z_ct: f64,
+}
+
+impl From<StoredGeometry> for InflatedGeometry {
+    fn from(g: StoredGeometry) -> Self {
+        let StoredGeometry { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct } = g;
+        let mut out = Self { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct, areas: [0.0; 3] };
+        // (as area_below computed them)
+        let (_, ca) = alpha.sin_cos();
+        let a1 = 2.0 * PI * r_b * z1;
+        let a2 = a1 + PI * (r_b * ca + r_t * ca) * (s2 - s1);
+        out.areas = [a1, a2, 0.0];
+        out.areas[2] = out.area_below(s_top);
+        out
+    }
+}
+
+impl From<InflatedGeometry> for StoredGeometry {
+    fn from(g: InflatedGeometry) -> Self {
+        let InflatedGeometry { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct, .. } = g;
+        Self { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct }
+    }
 }
 
 /// Antiderivative of 2 sqrt(R^2 - u^2) (silhouette of a sphere slice).
@@ -81,7 +123,7 @@ impl InflatedGeometry {
         let z1 = r_bottom * (1.0 - sa);
         let z2 = z1 + cone * ca;
         let z_ct = z2 + r_top * sa;
-        Ok(Self { r_b: r_bottom, r_t: r_top, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct })
+        Ok(StoredGeometry { r_b: r_bottom, r_t: r_top, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct }.into())
     }
 
     pub fn r_bottom(&self) -> f64 {
@@ -171,22 +213,22 @@ impl InflatedGeometry {
         v2 + zone(u) - zone(u0)
     }
 
-    /// Surface area of the meridian's surface of revolution below arc length s [m2].
+    /// Surface area of the meridian's surface of revolution below arc length s [m2]: a
+    /// sphere zone 2 pi R dz on either sphere, a frustum on the cone.
     pub fn area_below(&self, s: f64) -> f64 {
         let s = s.clamp(0.0, self.s_top);
         if s <= self.s1 {
-            return 2.0 * PI * self.r_b * self.point(s).z;
+            // the height of point(s) alone
+            return 2.0 * PI * self.r_b * (self.r_b * (1.0 - (s / self.r_b).cos()));
         }
-        let a1 = 2.0 * PI * self.r_b * self.z1;
-        let (sa, ca) = self.alpha.sin_cos();
-        let r1 = self.r_b * ca;
+        let [a1, a2, _] = self.areas;
         if s <= self.s2 {
+            let (sa, ca) = self.alpha.sin_cos();
+            let r1 = self.r_b * ca;
             let d = s - self.s1;
             return a1 + PI * (2.0 * r1 + d * sa) * d;
         }
-        let cone = self.s2 - self.s1;
-        let a2 = a1 + PI * (r1 + self.r_t * ca) * cone;
-        a2 + 2.0 * PI * self.r_t * (self.point(s).z - self.z2)
+        a2 + 2.0 * PI * self.r_t * ((self.z_ct - self.r_t * self.psi(s).cos()) - self.z2)
     }
 
     /// Silhouette (side-projected) area below arc length s: integral of 2 r dz [m2].
@@ -214,7 +256,7 @@ impl InflatedGeometry {
     }
     /// Film surface area of the inflated envelope [m2].
     pub fn area(&self) -> f64 {
-        self.area_below(self.s_top)
+        self.areas[2]
     }
     /// Silhouette area seen from the side [m2].
     pub fn a_side(&self) -> f64 {

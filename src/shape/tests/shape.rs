@@ -160,3 +160,62 @@ fn bad_input_is_an_error() {
     assert!(ShapeModel::new(&ShapeDesign { r_zp_bottom: 1.0, ..d.clone() }, &nevada_range(&d)).is_err());
     assert!(ShapeModel::new(&ShapeDesign { m_payload: -1.0, ..d.clone() }, &nevada_range(&d)).is_err());
 }
+
+/// The right-hand side's evaluation (`ShapeFields::Thermal`) gives the fields it names
+/// exactly as `eval` does, over fills from below the floor to full inflation and over the
+/// load range, and NaN for the ones it skips (only where the table is interpolated).
+#[test]
+fn thermal_fields_are_evals_to_the_bit() {
+    let d = ShapeDesign::nevada();
+    let m = ShapeModel::with_grid(&d, &nevada_range(&d), [3, 3, 9]).unwrap();
+    let mut interpolated = 0;
+    for rho_atm in [0.86, 0.93, 1.0, 1.08, 1.14] {
+        for m_sp_gas in [0.6, 1.7, 2.9] {
+            let l = load(50.0, rho_atm, m_sp_gas);
+            let v_lo = m.v_min(&l).unwrap();
+            for k in 0..=40 {
+                let v = 0.9 * v_lo + (m.v_max() + 0.5 - 0.9 * v_lo) * k as f64 / 40.0;
+                let l = ShapeLoad { v_total: v, ..l };
+                let (a, t) = (m.eval(&l).unwrap(), m.eval_fields(&l, ShapeFields::Thermal).unwrap());
+                let same = |x: f64, y: f64| x.to_bits() == y.to_bits();
+                assert!(
+                    same(a.a_top, t.a_top)
+                        && same(a.a_side, t.a_side)
+                        && (0..NODES).all(|i| same(a.node_area[i], t.node_area[i])
+                            && same(a.node_film_mass[i], t.node_film_mass[i]))
+                        && same(a.beta, t.beta)
+                        && same(a.s_widest, t.s_widest)
+                        && same(a.r_max, t.r_max)
+                        && [(a.l_zp, t.l_zp), (a.l_sp, t.l_sp), (a.l_outer, t.l_outer)]
+                            .iter()
+                            .all(|p| same(p.0, p.1)),
+                    "V {v}, rho_atm {rho_atm}, m_SP {m_sp_gas}: {a:?} against {t:?}"
+                );
+                if v >= v_lo && v < m.v_max() {
+                    interpolated += 1;
+                    assert!(t.z_p.is_nan() && t.s_l.is_nan() && t.height.is_nan() && !t.bridged);
+                } else {
+                    assert_eq!(a, t, "outside the interpolant every field is computed");
+                }
+            }
+        }
+    }
+    assert!(interpolated > 400, "{interpolated} states in the interpolant");
+}
+
+/// The geometry's surface areas below s (kept with the geometry, not stored) read back
+/// from its serialized form, and agree with the zones they sum.
+#[test]
+fn inflated_areas_survive_serialization() {
+    let d = ShapeDesign::nevada();
+    let m = ShapeModel::with_grid(&d, &nevada_range(&d), [2, 2, 9]).unwrap();
+    let g = m.geometry();
+    let back: InflatedGeometry = postcard::from_bytes(&postcard::to_stdvec(g).unwrap()).unwrap();
+    assert_eq!(&back, g);
+    assert_eq!(back.area().to_bits(), g.area_below(g.length()).to_bits());
+    // the whole area: the two sphere zones and the cone's frustum
+    let (rb, rt, al) = (g.r_bottom(), g.r_top(), g.cone_half_angle());
+    let cone = (g.s_upper_tangent() - g.s_lower_tangent()) * PI * (rb + rt) * al.cos();
+    let want = 2.0 * PI * rb * rb * (1.0 - al.sin()) + cone + 2.0 * PI * rt * rt * (1.0 + al.sin());
+    assert!((g.area() - want).abs() < 1e-12 * want, "{} against {want}", g.area());
+}
