@@ -97,7 +97,7 @@ impl Axis {
             return (0, [1.0, 0.0, 0.0, 0.0]);
         }
         let u = ((v - self.lo) / (self.hi - self.lo) * (self.n - 1) as f64).clamp(0.0, (self.n - 1) as f64);
-        let i = (u.floor() as usize).min(self.n - 2);
+        let i = (u as usize).min(self.n - 2); // u >= 0: truncation is floor
         let t = u - i as f64;
         (i, [1.0 - t, t, 0.0, 0.0])
     }
@@ -113,7 +113,7 @@ impl Axis {
         if n == 2 {
             return (0, [1.0 - u, u, 0.0, 0.0]);
         }
-        let i = (u.floor() as usize).min(n - 2);
+        let i = (u as usize).min(n - 2); // u >= 0: truncation is floor
         let t = u - i as f64;
         let (t2, t3) = (t * t, t * t * t);
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
@@ -527,12 +527,8 @@ impl ShapeModel {
 
     /// A per-load-column value interpolated over the load axes like the table itself.
     fn col_interp(&self, col: &[f64], rho_diff: f64, m_net: f64) -> f64 {
-        self.col_interp_by(|c| col[c], rho_diff, m_net)
-    }
-
-    /// [`ShapeModel::col_interp`] of a per-column value given by `f(column)`.
-    fn col_interp_by(&self, f: impl Fn(usize) -> f64, rho_diff: f64, m_net: f64) -> f64 {
-        self.col_at_by(f, &self.load_point(rho_diff, m_net))
+        let [v] = self.cols_at([col], &self.load_point(rho_diff, m_net));
+        v
     }
 
     /// The spline weights of a load on the two load axes: computed once per evaluation and
@@ -545,34 +541,19 @@ impl ShapeModel {
         LoadPoint { sx, wx, sy, wy }
     }
 
-    /// [`ShapeModel::col_at`] of several per-column values in one pass (each the same sum).
+    /// Per-load-column values interpolated over the load axes at the load `lp`, in one pass.
     #[inline]
     fn cols_at<const K: usize>(&self, cols: [&[f64]; K], lp: &LoadPoint) -> [f64; K] {
         let LoadPoint { sx, wx, sy, wy } = *lp;
+        let (nx, ny) = (self.t.ax.n, self.t.ay.n);
         let mut v = [0.0; K];
-        for (a, &wa) in wx.iter().enumerate() {
-            for (b, &wb) in wy.iter().enumerate() {
+        for (a, &wa) in wx[..(nx - sx).min(4)].iter().enumerate() {
+            for (b, &wb) in wy[..(ny - sy).min(4)].iter().enumerate() {
                 if wa * wb != 0.0 {
-                    let c = (sx + a).min(self.t.ax.n - 1) * self.t.ay.n + (sy + b).min(self.t.ay.n - 1);
+                    let c = (sx + a) * ny + sy + b;
                     for k in 0..K {
                         v[k] += wa * wb * cols[k][c];
                     }
-                }
-            }
-        }
-        v
-    }
-
-    /// [`ShapeModel::col_at`] of a per-column value given by `f(column)`.
-    fn col_at_by(&self, f: impl Fn(usize) -> f64, lp: &LoadPoint) -> f64 {
-        let LoadPoint { sx, wx, sy, wy } = *lp;
-        let mut v = 0.0;
-        for (a, &wa) in wx.iter().enumerate() {
-            for (b, &wb) in wy.iter().enumerate() {
-                if wa * wb != 0.0 {
-                    v += wa
-                        * wb
-                        * f((sx + a).min(self.t.ax.n - 1) * self.t.ay.n + (sy + b).min(self.t.ay.n - 1));
                 }
             }
         }
@@ -842,25 +823,22 @@ impl ShapeModel {
         let LoadPoint { sx, wx, sy, wy } = *lp;
         let (st, wt) = self.t.at.weights(tau);
         let (nx, ny, nt) = (self.t.ax.n, self.t.ay.n, self.t.at.n);
+        // the weights past an axis' last node are zero: each column's fill nodes are one
+        // slice, and a zero weight adds nothing to the sums
+        let wt = &wt[..(nt - st).min(4)];
         let mut acc = [0.0; K];
-        for (a, &wa) in wx.iter().enumerate() {
+        for (a, &wa) in wx[..(nx - sx).min(4)].iter().enumerate() {
             if wa == 0.0 {
                 continue;
             }
-            let ix = (sx + a).min(nx - 1);
-            for (b, &wb) in wy.iter().enumerate() {
+            for (b, &wb) in wy[..(ny - sy).min(4)].iter().enumerate() {
                 let wab = wa * wb;
                 if wab == 0.0 {
                     continue;
                 }
-                let iy = (sy + b).min(ny - 1);
-                let base = (ix * ny + iy) * nt;
-                for (c, &wc) in wt.iter().enumerate() {
+                let base = ((sx + a) * ny + sy + b) * nt + st;
+                for (node, &wc) in self.t.data[base..base + wt.len()].iter().zip(wt) {
                     let w = wab * wc;
-                    if w == 0.0 {
-                        continue;
-                    }
-                    let node = &self.t.data[base + (st + c).min(nt - 1)];
                     for k in 0..K {
                         acc[k] += w * node[fields[k]];
                     }
