@@ -638,9 +638,15 @@ impl Ctx<'_> {
     /// Pump and vent flows (Eqs. 3-5, 16-18; Eq. 17 with P_SP/P_ZP, module docs of
     /// transfer) for the commands in `inp` at the gas state `gs`.
     fn transfer(&self, inp: &Inputs, gs: &GasState, y: &[f64; N]) -> transfer::GasTransfer {
+        let (state, hardware) = self.transfer_args(inp, gs, y);
+        transfer::gas_transfer(&state, &hardware)
+    }
+
+    /// The arguments of [`transfer::gas_transfer`] for [`Ctx::transfer`].
+    fn transfer_args(&self, inp: &Inputs, gs: &GasState, y: &[f64; N]) -> (TransferState, TransferHardware) {
         let p = self.p;
-        transfer::gas_transfer(
-            &TransferState {
+        (
+            TransferState {
                 pump_cmd: inp.pump_cmd,
                 vent_cmd: inp.vent_cmd,
                 p_zp: gs.p_zp,
@@ -652,7 +658,7 @@ impl Ctx<'_> {
                     * transfer::ZP_RESERVE_FRACTION
                     * (self.fixed.v_max - self.fixed.v_sphere),
             },
-            &TransferHardware {
+            TransferHardware {
                 v_dot_pump: p.v_dot_pump,
                 d_vent: p.d_vent,
                 cd_vent: p.cd_vent,
@@ -1623,7 +1629,11 @@ impl Simulation {
             sp_overpressure: dp_sp > self.params.dp_sp_max,
             zp_overpressure: dp_zp > self.params.dp_zp_max,
             pump_stalled: inputs.pump_cmd > 0.0 && dp_sp >= PUMP_STALL_FRACTION * self.params.dp_pump_shutoff,
-            zp_exhausted: ctx.transfer(&inputs, &gs, y).pump_starved,
+            // (the pump's flow alone: the flags need neither the vent nor the enthalpies)
+            zp_exhausted: {
+                let (state, hardware) = ctx.transfer_args(&inputs, &gs, y);
+                transfer::pump_flow(&state, &hardware).1
+            },
             // The direct sun is on while it is above the horizon (paper Eq. 21).
             sun_up: inputs.sun_zenith < std::f64::consts::FRAC_PI_2,
             sp_burst: self.core.flags.sp_burst,

@@ -168,6 +168,18 @@ pub struct TransferHardware {
     pub cp: f64,
 }
 
+/// The pump's mass flow [kg/s] on its curve, limited by the ZP gas above the reserve, and
+/// whether that limit binds ([`pump_flow_available`]): the pump part of [`gas_transfer`].
+#[inline]
+pub fn pump_flow(s: &TransferState, hw: &TransferHardware) -> (f64, bool) {
+    let rho_zp = s.p_zp / (hw.r_gas * s.t_zp);
+    pump_flow_available(
+        pump_mass_flow_on_curve(s.pump_cmd, rho_zp, hw.v_dot_pump, s.p_sp - s.p_zp, hw.dp_pump_shutoff),
+        s.m_zp,
+        s.m_zp_reserve,
+    )
+}
+
 /// Pump and vent flows with their enthalpy flows (Eqs. 3-5, 14, 16-18), the pump on its
 /// curve against the SP's pressure rise ([`pump_mass_flow_on_curve`]).
 ///
@@ -176,14 +188,9 @@ pub struct TransferHardware {
 /// `mdot cp T_ZP` out of the ZP and delivers `mdot cp T_out` to the SP; the difference is
 /// the shaft work.
 pub fn gas_transfer(s: &TransferState, hw: &TransferHardware) -> GasTransfer {
-    let rho_zp = s.p_zp / (hw.r_gas * s.t_zp);
     let rho_sp = s.p_sp / (hw.r_gas * s.t_sp);
     let gamma = hw.cp / (hw.cp - hw.r_gas);
-    let (mdot_pump, pump_starved) = pump_flow_available(
-        pump_mass_flow_on_curve(s.pump_cmd, rho_zp, hw.v_dot_pump, s.p_sp - s.p_zp, hw.dp_pump_shutoff),
-        s.m_zp,
-        s.m_zp_reserve,
-    );
+    let (mdot_pump, pump_starved) = pump_flow(s, hw);
     let mdot_vent =
         vent_mass_flow(s.vent_cmd, hw.cd_vent, hw.d_vent, rho_sp, s.p_sp - s.p_zp, hw.dp_vent_linear);
     let t_pump_out = pump_outlet_temperature(s.t_zp, s.p_sp, s.p_zp, gamma);
