@@ -119,6 +119,12 @@ pub struct LoadGroups {
 impl LoadGroups {
     /// Groups of `load` for `design`, with input checks.
     pub fn new(design: &ShapeDesign, load: &ShapeLoad) -> Result<Self, ShapeError> {
+        let (rho_diff, m_net) = Self::load_coords(design, load)?;
+        Ok(Self { lambda: design.areal_density_zp / rho_diff, mu: m_net / rho_diff })
+    }
+
+    /// The checked (rho_diff, M_net) of `load` for `design` that [`LoadGroups::new`] groups.
+    pub fn load_coords(design: &ShapeDesign, load: &ShapeLoad) -> Result<(f64, f64), ShapeError> {
         check_pos("v_total", load.v_total)?;
         check_pos("rho_atm", load.rho_atm)?;
         check_nonneg("rho_zp_gas", load.rho_zp_gas)?;
@@ -141,7 +147,7 @@ impl LoadGroups {
                          (the SP must hang in the ZP film)",
             });
         }
-        Ok(Self { lambda: design.areal_density_zp / rho_diff, mu: m_net / rho_diff })
+        Ok((rho_diff, m_net))
     }
 }
 

@@ -584,9 +584,7 @@ impl ShapeModel {
 
     /// (rho_diff, M_net) of a load, checked against the table's range.
     fn load_coords(&self, load: &ShapeLoad) -> Result<(f64, f64), ShapeError> {
-        LoadGroups::new(&self.design, load)?;
-        let rho_diff = load.rho_atm - load.rho_zp_gas;
-        let m_net = self.design.m_net(load.m_sp_gas, load.rho_zp_gas);
+        let (rho_diff, m_net) = LoadGroups::load_coords(&self.design, load)?;
         let tol = 1e-9;
         let [r0, r1] = self.t.range.rho_diff;
         if rho_diff < r0 * (1.0 - tol) || rho_diff > r1 * (1.0 + tol) {
