@@ -35,6 +35,7 @@
 //! found again in the next `do_step`.
 
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use std::fmt;
 use std::sync::{Arc, OnceLock};
 
@@ -600,6 +601,32 @@ struct Ctx<'a> {
     atmosphere: &'a Atmosphere,
     inputs: &'a Inputs,
     env: Option<&'a dyn EnvironmentModel>,
+    /// The last sample at a communication point ([`Sample`]), when the caller keeps one.
+    memo: Option<&'a Cell<Option<Sample>>>,
+}
+
+/// The inputs and the air at one time and place as the event functions and the flags read
+/// them: the built-in environment's sample written onto the held inputs `base`, or the held
+/// inputs and the atmosphere's air. The event functions at the end of a step, the flags at
+/// the communication point and, after an input change, the next step's settle all read it
+/// at the same (t, position): kept from one to the next (not with an external atmosphere,
+/// which the inputs rebuild). The environment and the atmosphere are functions of (t,
+/// position) alone, so a sample of the same point is the same sample.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    t: f64,
+    /// z, latitude, longitude (the state's).
+    at: [f64; 3],
+    /// The held inputs the environment wrote onto, and the result.
+    base: Inputs,
+    inputs: Inputs,
+    air: AtmState,
+}
+
+impl Sample {
+    fn is_at(&self, t: f64, y: &[f64; N]) -> bool {
+        self.t == t && self.at == [y[Z], y[LAT], y[LON]]
+    }
 }
 
 const GAS: Gas = HELIUM;
@@ -671,16 +698,42 @@ impl Ctx<'_> {
     }
 
     fn air(&self, t: f64, y: &[f64; N]) -> Result<AtmState, RhsError> {
-        match self.env {
-            Some(env) if !self.p.external_atmosphere => {
-                let mut scratch = *self.inputs;
-                Ok(env
-                    .write_inputs(t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut scratch)
-                    .map_err(RhsError::Environment)?
-                    .air)
-            }
-            _ => Ok(self.atmosphere.at(y[Z])?),
+        if self.p.external_atmosphere || self.env.is_none() {
+            return Ok(self.atmosphere.at(y[Z])?);
         }
+        if let Some(s) = self.memo.and_then(Cell::get).filter(|s| s.is_at(t, y)) {
+            return Ok(s.air);
+        }
+        Ok(self.sample(t, y)?.air)
+    }
+
+    /// The [`Sample`] at (t, y) for the held inputs: the memo's when it holds this point
+    /// and these inputs, else a new one (then kept in the memo). Without the built-in
+    /// environment the callers read the atmosphere directly: its air alone costs less
+    /// than keeping it.
+    fn sample(&self, t: f64, y: &[f64; N]) -> Result<Sample, RhsError> {
+        if let Some(s) = self.memo.and_then(Cell::get).filter(|s| s.is_at(t, y) && s.base == *self.inputs) {
+            return Ok(s);
+        }
+        let mut inputs = *self.inputs;
+        let air = match self.env {
+            Some(env) => {
+                let point = env
+                    .write_inputs(t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut inputs)
+                    .map_err(RhsError::Environment)?;
+                if self.p.external_atmosphere {
+                    self.atmosphere.at(y[Z])?
+                } else {
+                    point.air
+                }
+            }
+            None => self.atmosphere.at(y[Z])?,
+        };
+        let s = Sample { t, at: [y[Z], y[LAT], y[LON]], base: *self.inputs, inputs, air };
+        if let Some(memo) = self.memo.filter(|_| !self.p.external_atmosphere) {
+            memo.set(Some(s));
+        }
+        Ok(s)
     }
 
     /// The right-hand side for the state's rates ([`Purpose::Rates`]).
@@ -1200,6 +1253,9 @@ pub struct Simulation {
     /// The low-order pair for short steps after an input change (`None`: DOPRI5 only); a
     /// numerical setting, not serialized.
     short: Option<ShortMethod>,
+    /// The last [`Sample`] of the built-in environment at a communication point (not
+    /// serialized: a function of the time and place it was taken at).
+    sample: Option<Sample>,
 }
 
 /// The serialized form of a [`Simulation`] (field for field [`SavedSimulation`]).
@@ -1275,6 +1331,7 @@ impl SavedSimulation {
             env: None,
             outputs: OnceLock::new(),
             short: DEFAULT_SHORT_METHOD,
+            sample: None,
         })
     }
 }
@@ -1478,6 +1535,7 @@ impl Simulation {
                 atmosphere: &atmosphere,
                 inputs: &inputs,
                 env: env.as_deref(),
+                memo: None,
             };
             ctx.thermal_equilibrium(&mut y, &atm, t0)?;
         }
@@ -1501,6 +1559,7 @@ impl Simulation {
             env,
             outputs: OnceLock::new(),
             short: DEFAULT_SHORT_METHOD,
+            sample: None,
         };
         let mut report = StepReport::default();
         let mut modes = Modes::default();
@@ -1511,7 +1570,7 @@ impl Simulation {
         sim.core.modes = modes;
         sim.core.y = y;
         sim.core.ode.restart(t0, y);
-        sim.core.flags = sim.flags()?;
+        sim.core.flags = sim.flags(None)?;
         sim.outputs = OnceLock::from(sim.compute_outputs()?);
         Ok(sim)
     }
@@ -1524,6 +1583,7 @@ impl Simulation {
             atmosphere: &self.core.atmosphere,
             inputs: &self.core.inputs,
             env: self.env.as_deref(),
+            memo: None,
         }
     }
 
@@ -1585,7 +1645,7 @@ impl Simulation {
     /// The reported Boolean outputs at the current state ([`Flags`]): the gas state, the
     /// pump's flow and (with the built-in environment) the sun, without the shape or the heat
     /// flows. A state that is not finite is an error naming the component.
-    fn flags(&self) -> Result<Flags, RhsError> {
+    fn flags(&self, memo: Option<&Cell<Option<Sample>>>) -> Result<Flags, RhsError> {
         const NAMES: [&str; N] = [
             "z",
             "v_z",
@@ -1607,21 +1667,14 @@ impl Simulation {
         if let Some(i) = (0..N).find(|&i| !y[i].is_finite()) {
             return Err(RhsError::NotFinite { name: NAMES[i], value: y[i] });
         }
-        let ctx = self.ctx();
+        let ctx = Ctx { memo, ..self.ctx() };
         ctx.check_state(y)?;
-        let mut inputs = self.core.inputs;
-        let atm = match ctx.env {
-            Some(env) => {
-                let point = env
-                    .write_inputs(self.core.t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut inputs)
-                    .map_err(RhsError::Environment)?;
-                if self.params.external_atmosphere {
-                    self.core.atmosphere.at(y[Z])?
-                } else {
-                    point.air
-                }
+        let (inputs, atm) = match ctx.env {
+            Some(_) => {
+                let s = ctx.sample(self.core.t, y)?;
+                (s.inputs, s.air)
             }
-            None => self.core.atmosphere.at(y[Z])?,
+            None => (self.core.inputs, self.core.atmosphere.at(y[Z])?),
         };
         let gs = thermal::gas_state(self.core.modes, &ctx.inventory(y, atm.p));
         let (dp_sp, dp_zp) = gauge_pressures(&gs, atm.p);
@@ -1773,8 +1826,14 @@ impl Simulation {
         let backup = self.core.clone();
         let was = self.core.flags;
         let t0 = self.core.t;
-        let result = self.advance(t_end, &inputs).and_then(|report| {
-            let now = self.flags().map_err(|error| StepError::Integration {
+        // The last sample, kept in the simulation between steps (a `Cell` there would not
+        // be `Sync`); only the built-in environment's is worth copying.
+        let memo = Cell::new(None);
+        if self.env.is_some() {
+            memo.set(self.sample.take());
+        }
+        let result = self.advance(t_end, &inputs, &memo).and_then(|report| {
+            let now = self.flags(Some(&memo)).map_err(|error| StepError::Integration {
                 t: t0,
                 error: IntegratorError::Rhs { t: t_end, error },
             })?;
@@ -1782,6 +1841,9 @@ impl Simulation {
         });
         match result {
             Ok((mut report, now)) => {
+                if self.env.is_some() {
+                    self.sample = memo.into_inner();
+                }
                 self.core.flags = now;
                 self.outputs = OnceLock::new();
                 report.warnings = warnings;
@@ -1802,7 +1864,12 @@ impl Simulation {
         }
     }
 
-    fn advance(&mut self, t_end: f64, inputs: &Inputs) -> Result<StepReport, StepError> {
+    fn advance(
+        &mut self,
+        t_end: f64,
+        inputs: &Inputs,
+        memo: &Cell<Option<Sample>>,
+    ) -> Result<StepReport, StepError> {
         let mut report = StepReport::default();
         let external = self.params.external_atmosphere;
         let t0 = self.core.t;
@@ -1825,7 +1892,9 @@ impl Simulation {
             // Restart from the communication point (the step past it used the old inputs).
             let mut y = self.core.y;
             let mut modes = self.core.modes;
-            self.ctx().settle(&mut modes, &mut y, t0, &mut report).map_err(rhs_err)?;
+            Ctx { memo: Some(memo), ..self.ctx() }
+                .settle(&mut modes, &mut y, t0, &mut report)
+                .map_err(rhs_err)?;
             if modes == self.core.modes && y == self.core.y {
                 // The solution is continuous across an input change: keep the step size
                 // and the controller's error history (`Dopri5::resume`).
@@ -1848,6 +1917,7 @@ impl Simulation {
             atmosphere: &core.atmosphere,
             inputs: &core.inputs,
             env: env.as_deref(),
+            memo: Some(memo),
         };
         // A short communication step right after an input change: one low-order step to
         // t_end if its estimate allows (see SHORT_STEP_FRACTION).
@@ -1886,7 +1956,7 @@ impl Simulation {
                 core.ode.cut(te).map_err(|e| integration(IntegratorError::InvalidInput(e)))?;
                 core.y = *core.ode.y();
                 core.t = te;
-                self.core.flags = Flags { sp_burst: true, ..self.flags().map_err(rhs_err)? };
+                self.core.flags = Flags { sp_burst: true, ..self.flags(Some(memo)).map_err(rhs_err)? };
                 self.outputs = OnceLock::new();
                 let burst_pressure = self.params.sp_burst_factor * self.params.dp_sp_max;
                 return Err(StepError::SpBurst { t: te, burst_pressure });
