@@ -602,7 +602,15 @@ struct Ctx<'a> {
     inputs: &'a Inputs,
     env: Option<&'a dyn EnvironmentModel>,
     /// The last sample at a communication point ([`Sample`]), when the caller keeps one.
-    memo: Option<&'a Cell<Option<Sample>>>,
+    memo: Option<&'a Memo>,
+}
+
+/// What one `step_to` keeps of the air at its communication points: the built-in
+/// environment's last [`Sample`], or the atmosphere's last air (z and the air there; the
+/// model's atmosphere is a function of z alone).
+struct Memo {
+    sample: Cell<Option<Sample>>,
+    air: Cell<Option<(f64, AtmState)>>,
 }
 
 /// The inputs and the air at one time and place as the event functions and the flags read
@@ -698,10 +706,20 @@ impl Ctx<'_> {
     }
 
     fn air(&self, t: f64, y: &[f64; N]) -> Result<AtmState, RhsError> {
-        if self.p.external_atmosphere || self.env.is_none() {
+        if self.p.external_atmosphere {
             return Ok(self.atmosphere.at(y[Z])?);
         }
-        if let Some(s) = self.memo.and_then(Cell::get).filter(|s| s.is_at(t, y)) {
+        if self.env.is_none() {
+            if let Some((_, air)) = self.memo.and_then(|m| m.air.get()).filter(|a| a.0 == y[Z]) {
+                return Ok(air);
+            }
+            let air = self.atmosphere.at(y[Z])?;
+            if let Some(m) = self.memo {
+                m.air.set(Some((y[Z], air)));
+            }
+            return Ok(air);
+        }
+        if let Some(s) = self.memo.and_then(|m| m.sample.get()).filter(|s| s.is_at(t, y)) {
             return Ok(s.air);
         }
         Ok(self.sample(t, y)?.air)
@@ -712,7 +730,9 @@ impl Ctx<'_> {
     /// environment the callers read the atmosphere directly: its air alone costs less
     /// than keeping it.
     fn sample(&self, t: f64, y: &[f64; N]) -> Result<Sample, RhsError> {
-        if let Some(s) = self.memo.and_then(Cell::get).filter(|s| s.is_at(t, y) && s.base == *self.inputs) {
+        if let Some(s) =
+            self.memo.and_then(|m| m.sample.get()).filter(|s| s.is_at(t, y) && s.base == *self.inputs)
+        {
             return Ok(s);
         }
         let mut inputs = *self.inputs;
@@ -730,8 +750,8 @@ impl Ctx<'_> {
             None => self.atmosphere.at(y[Z])?,
         };
         let s = Sample { t, at: [y[Z], y[LAT], y[LON]], base: *self.inputs, inputs, air };
-        if let Some(memo) = self.memo.filter(|_| !self.p.external_atmosphere) {
-            memo.set(Some(s));
+        if let Some(m) = self.memo.filter(|_| !self.p.external_atmosphere) {
+            m.sample.set(Some(s));
         }
         Ok(s)
     }
@@ -1256,6 +1276,9 @@ pub struct Simulation {
     /// The last [`Sample`] of the built-in environment at a communication point (not
     /// serialized: a function of the time and place it was taken at).
     sample: Option<Sample>,
+    /// The atmosphere's last air at a communication point without the built-in
+    /// environment ([`Memo`]; not serialized).
+    air_at: Option<(f64, AtmState)>,
 }
 
 /// The serialized form of a [`Simulation`] (field for field [`SavedSimulation`]).
@@ -1332,6 +1355,7 @@ impl SavedSimulation {
             outputs: OnceLock::new(),
             short: DEFAULT_SHORT_METHOD,
             sample: None,
+            air_at: None,
         })
     }
 }
@@ -1560,6 +1584,7 @@ impl Simulation {
             outputs: OnceLock::new(),
             short: DEFAULT_SHORT_METHOD,
             sample: None,
+            air_at: None,
         };
         let mut report = StepReport::default();
         let mut modes = Modes::default();
@@ -1645,7 +1670,7 @@ impl Simulation {
     /// The reported Boolean outputs at the current state ([`Flags`]): the gas state, the
     /// pump's flow and (with the built-in environment) the sun, without the shape or the heat
     /// flows. A state that is not finite is an error naming the component.
-    fn flags(&self, memo: Option<&Cell<Option<Sample>>>) -> Result<Flags, RhsError> {
+    fn flags(&self, memo: Option<&Memo>) -> Result<Flags, RhsError> {
         const NAMES: [&str; N] = [
             "z",
             "v_z",
@@ -1674,7 +1699,7 @@ impl Simulation {
                 let s = ctx.sample(self.core.t, y)?;
                 (s.inputs, s.air)
             }
-            None => (self.core.inputs, self.core.atmosphere.at(y[Z])?),
+            None => (self.core.inputs, ctx.air(self.core.t, y)?),
         };
         let gs = thermal::gas_state(self.core.modes, &ctx.inventory(y, atm.p));
         let (dp_sp, dp_zp) = gauge_pressures(&gs, atm.p);
@@ -1828,9 +1853,9 @@ impl Simulation {
         let t0 = self.core.t;
         // The last sample, kept in the simulation between steps (a `Cell` there would not
         // be `Sync`); only the built-in environment's is worth copying.
-        let memo = Cell::new(None);
+        let memo = Memo { sample: Cell::new(None), air: Cell::new(self.air_at) };
         if self.env.is_some() {
-            memo.set(self.sample.take());
+            memo.sample.set(self.sample.take());
         }
         let result = self.advance(t_end, &inputs, &memo).and_then(|report| {
             let now = self.flags(Some(&memo)).map_err(|error| StepError::Integration {
@@ -1841,8 +1866,9 @@ impl Simulation {
         });
         match result {
             Ok((mut report, now)) => {
+                self.air_at = memo.air.get();
                 if self.env.is_some() {
-                    self.sample = memo.into_inner();
+                    self.sample = memo.sample.into_inner();
                 }
                 self.core.flags = now;
                 self.outputs = OnceLock::new();
@@ -1864,12 +1890,7 @@ impl Simulation {
         }
     }
 
-    fn advance(
-        &mut self,
-        t_end: f64,
-        inputs: &Inputs,
-        memo: &Cell<Option<Sample>>,
-    ) -> Result<StepReport, StepError> {
+    fn advance(&mut self, t_end: f64, inputs: &Inputs, memo: &Memo) -> Result<StepReport, StepError> {
         let mut report = StepReport::default();
         let external = self.params.external_atmosphere;
         let t0 = self.core.t;
