@@ -35,6 +35,7 @@
 //! found again in the next `do_step`.
 
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use std::fmt;
 use std::sync::{Arc, OnceLock};
 
@@ -44,7 +45,7 @@ use crate::environment::EnvironmentModel;
 use crate::gas::{Gas, HELIUM};
 use crate::heat::{self, GasProps, HeatInput, Irradiance};
 use crate::integrator::{Dopri5, IntegratorError, Options, ShortMethod};
-use crate::shape::{ShapeDesign, ShapeError, ShapeLoad, ShapeModel, ShapeOutput, ShapeRange};
+use crate::shape::{ShapeDesign, ShapeError, ShapeFields, ShapeLoad, ShapeModel, ShapeOutput, ShapeRange};
 use crate::thermal::{self, GasFlows, GasInventory, GasState, Modes};
 use crate::transfer::{self, GasTransfer, TransferHardware, TransferState};
 use crate::vars::{Inputs, Outputs, Params, ThermalInit};
@@ -578,6 +579,20 @@ pub struct Evaluation {
     pub local_solar_time: f64,
 }
 
+/// What a right-hand-side evaluation computes beyond the forces, the gas state and the flows.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Purpose {
+    /// Everything, every shape output included ([`Simulation::evaluation`]).
+    Full,
+    /// The state's rates (the integrator, the steady state, the force at rest): of the
+    /// shape only what the heat balance and the drag read ([`ShapeFields::Thermal`]; the
+    /// others are NaN in this private evaluation).
+    Rates,
+    /// The outputs, which read the forces, gas state, flows and A_top, A_side: the shape as
+    /// for `Rates`, no heat flows (Eqs. 19-25); the six temperature rates of `dy` are NaN.
+    Outputs,
+}
+
 /// The read-only context of a right-hand-side evaluation.
 struct Ctx<'a> {
     p: &'a Params,
@@ -586,6 +601,40 @@ struct Ctx<'a> {
     atmosphere: &'a Atmosphere,
     inputs: &'a Inputs,
     env: Option<&'a dyn EnvironmentModel>,
+    /// The last sample at a communication point ([`Sample`]), when the caller keeps one.
+    memo: Option<&'a Memo>,
+}
+
+/// What one `step_to` keeps of the air at its communication points: the built-in
+/// environment's last [`Sample`], or the atmosphere's last air (z and the air there; the
+/// model's atmosphere is a function of z alone).
+struct Memo {
+    sample: Cell<Option<Sample>>,
+    air: Cell<Option<(f64, AtmState)>>,
+}
+
+/// The inputs and the air at one time and place as the event functions and the flags read
+/// them: the built-in environment's sample written onto the held inputs `base`, or the held
+/// inputs and the atmosphere's air. The event functions at the end of a step, the flags at
+/// the communication point and, after an input change, the next step's settle all read it
+/// at the same (t, position): kept from one to the next (not with an external atmosphere,
+/// which the inputs rebuild). The environment and the atmosphere are functions of (t,
+/// position) alone, so a sample of the same point is the same sample.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    t: f64,
+    /// z, latitude, longitude (the state's).
+    at: [f64; 3],
+    /// The held inputs the environment wrote onto, and the result.
+    base: Inputs,
+    inputs: Inputs,
+    air: AtmState,
+}
+
+impl Sample {
+    fn is_at(&self, t: f64, y: &[f64; N]) -> bool {
+        self.t == t && self.at == [y[Z], y[LAT], y[LON]]
+    }
 }
 
 const GAS: Gas = HELIUM;
@@ -624,9 +673,15 @@ impl Ctx<'_> {
     /// Pump and vent flows (Eqs. 3-5, 16-18; Eq. 17 with P_SP/P_ZP, module docs of
     /// transfer) for the commands in `inp` at the gas state `gs`.
     fn transfer(&self, inp: &Inputs, gs: &GasState, y: &[f64; N]) -> transfer::GasTransfer {
+        let (state, hardware) = self.transfer_args(inp, gs, y);
+        transfer::gas_transfer(&state, &hardware)
+    }
+
+    /// The arguments of [`transfer::gas_transfer`] for [`Ctx::transfer`].
+    fn transfer_args(&self, inp: &Inputs, gs: &GasState, y: &[f64; N]) -> (TransferState, TransferHardware) {
         let p = self.p;
-        transfer::gas_transfer(
-            &TransferState {
+        (
+            TransferState {
                 pump_cmd: inp.pump_cmd,
                 vent_cmd: inp.vent_cmd,
                 p_zp: gs.p_zp,
@@ -638,7 +693,7 @@ impl Ctx<'_> {
                     * transfer::ZP_RESERVE_FRACTION
                     * (self.fixed.v_max - self.fixed.v_sphere),
             },
-            &TransferHardware {
+            TransferHardware {
                 v_dot_pump: p.v_dot_pump,
                 d_vent: p.d_vent,
                 cd_vent: p.cd_vent,
@@ -651,32 +706,68 @@ impl Ctx<'_> {
     }
 
     fn air(&self, t: f64, y: &[f64; N]) -> Result<AtmState, RhsError> {
-        match self.env {
-            Some(env) if !self.p.external_atmosphere => {
-                let mut scratch = *self.inputs;
-                Ok(env
-                    .write_inputs(t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut scratch)
-                    .map_err(RhsError::Environment)?
-                    .air)
-            }
-            _ => Ok(self.atmosphere.at(y[Z])?),
+        if self.p.external_atmosphere {
+            return Ok(self.atmosphere.at(y[Z])?);
         }
+        if self.env.is_none() {
+            if let Some((_, air)) = self.memo.and_then(|m| m.air.get()).filter(|a| a.0 == y[Z]) {
+                return Ok(air);
+            }
+            let air = self.atmosphere.at(y[Z])?;
+            if let Some(m) = self.memo {
+                m.air.set(Some((y[Z], air)));
+            }
+            return Ok(air);
+        }
+        if let Some(s) = self.memo.and_then(|m| m.sample.get()).filter(|s| s.is_at(t, y)) {
+            return Ok(s.air);
+        }
+        Ok(self.sample(t, y)?.air)
     }
 
-    /// The full right-hand side with everything derived on the way.
+    /// The [`Sample`] at (t, y) for the held inputs: the memo's when it holds this point
+    /// and these inputs, else a new one (then kept in the memo). Without the built-in
+    /// environment the callers read the atmosphere directly: its air alone costs less
+    /// than keeping it.
+    fn sample(&self, t: f64, y: &[f64; N]) -> Result<Sample, RhsError> {
+        if let Some(s) =
+            self.memo.and_then(|m| m.sample.get()).filter(|s| s.is_at(t, y) && s.base == *self.inputs)
+        {
+            return Ok(s);
+        }
+        let mut inputs = *self.inputs;
+        let air = match self.env {
+            Some(env) => {
+                let point = env
+                    .write_inputs(t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut inputs)
+                    .map_err(RhsError::Environment)?;
+                if self.p.external_atmosphere {
+                    self.atmosphere.at(y[Z])?
+                } else {
+                    point.air
+                }
+            }
+            None => self.atmosphere.at(y[Z])?,
+        };
+        let s = Sample { t, at: [y[Z], y[LAT], y[LON]], base: *self.inputs, inputs, air };
+        if let Some(m) = self.memo.filter(|_| !self.p.external_atmosphere) {
+            m.sample.set(Some(s));
+        }
+        Ok(s)
+    }
+
+    /// The right-hand side for the state's rates ([`Purpose::Rates`]).
     fn evaluate(&self, modes: Modes, y: &[f64; N], t: f64) -> Result<Evaluation, RhsError> {
-        self.evaluate_with(modes, y, t, true)
+        self.evaluate_with(modes, y, t, Purpose::Rates)
     }
 
-    /// [`Ctx::evaluate`]; without `temperature_rates` the heat flows (Eqs. 19-25) are
-    /// skipped and the six temperature rates of `dy` are NaN (for the outputs, which read
-    /// everything else: forces, gas state, shape, flows).
+    /// The right-hand side with everything derived on the way that `purpose` needs.
     fn evaluate_with(
         &self,
         modes: Modes,
         y: &[f64; N],
         t: f64,
-        temperature_rates: bool,
+        purpose: Purpose,
     ) -> Result<Evaluation, RhsError> {
         self.check_state(y)?;
         let p = self.p;
@@ -709,13 +800,9 @@ impl Ctx<'_> {
             // mode may overshoot V_max by the event tolerance within a step.)
             self.shape.full_output()
         } else {
-            self.shape.eval(&ShapeLoad {
-                v_total,
-                rho_atm: atm.rho,
-                rho_zp_gas: gs.rho_zp,
-                m_sp_gas: y[MSP],
-                g,
-            })?
+            let load = ShapeLoad { v_total, rho_atm: atm.rho, rho_zp_gas: gs.rho_zp, m_sp_gas: y[MSP], g };
+            let fields = if purpose == Purpose::Full { ShapeFields::All } else { ShapeFields::Thermal };
+            self.shape.eval_fields(&load, fields)?
         };
 
         // Pump and vent (Eqs. 3-5, 16-18). Eq. 17 with P_SP/P_ZP (module docs of transfer).
@@ -727,7 +814,7 @@ impl Ctx<'_> {
         let speed = (v_rel[0] * v_rel[0] + v_rel[1] * v_rel[1] + v_rel[2] * v_rel[2]).sqrt();
 
         let mut dy = [0.0; N];
-        if temperature_rates {
+        if purpose != Purpose::Outputs {
             // Heat transfer (Eqs. 20-25).
             let props = |gas: &Gas, t: f64, rho: f64| {
                 let (mu, k) = gas.transport_at(t);
@@ -1186,6 +1273,12 @@ pub struct Simulation {
     /// The low-order pair for short steps after an input change (`None`: DOPRI5 only); a
     /// numerical setting, not serialized.
     short: Option<ShortMethod>,
+    /// The last [`Sample`] of the built-in environment at a communication point (not
+    /// serialized: a function of the time and place it was taken at).
+    sample: Option<Sample>,
+    /// The atmosphere's last air at a communication point without the built-in
+    /// environment ([`Memo`]; not serialized).
+    air_at: Option<(f64, AtmState)>,
 }
 
 /// The serialized form of a [`Simulation`] (field for field [`SavedSimulation`]).
@@ -1261,6 +1354,8 @@ impl SavedSimulation {
             env: None,
             outputs: OnceLock::new(),
             short: DEFAULT_SHORT_METHOD,
+            sample: None,
+            air_at: None,
         })
     }
 }
@@ -1464,6 +1559,7 @@ impl Simulation {
                 atmosphere: &atmosphere,
                 inputs: &inputs,
                 env: env.as_deref(),
+                memo: None,
             };
             ctx.thermal_equilibrium(&mut y, &atm, t0)?;
         }
@@ -1487,6 +1583,8 @@ impl Simulation {
             env,
             outputs: OnceLock::new(),
             short: DEFAULT_SHORT_METHOD,
+            sample: None,
+            air_at: None,
         };
         let mut report = StepReport::default();
         let mut modes = Modes::default();
@@ -1497,7 +1595,7 @@ impl Simulation {
         sim.core.modes = modes;
         sim.core.y = y;
         sim.core.ode.restart(t0, y);
-        sim.core.flags = sim.flags()?;
+        sim.core.flags = sim.flags(None)?;
         sim.outputs = OnceLock::from(sim.compute_outputs()?);
         Ok(sim)
     }
@@ -1510,6 +1608,7 @@ impl Simulation {
             atmosphere: &self.core.atmosphere,
             inputs: &self.core.inputs,
             env: self.env.as_deref(),
+            memo: None,
         }
     }
 
@@ -1571,7 +1670,7 @@ impl Simulation {
     /// The reported Boolean outputs at the current state ([`Flags`]): the gas state, the
     /// pump's flow and (with the built-in environment) the sun, without the shape or the heat
     /// flows. A state that is not finite is an error naming the component.
-    fn flags(&self) -> Result<Flags, RhsError> {
+    fn flags(&self, memo: Option<&Memo>) -> Result<Flags, RhsError> {
         const NAMES: [&str; N] = [
             "z",
             "v_z",
@@ -1593,21 +1692,14 @@ impl Simulation {
         if let Some(i) = (0..N).find(|&i| !y[i].is_finite()) {
             return Err(RhsError::NotFinite { name: NAMES[i], value: y[i] });
         }
-        let ctx = self.ctx();
+        let ctx = Ctx { memo, ..self.ctx() };
         ctx.check_state(y)?;
-        let mut inputs = self.core.inputs;
-        let atm = match ctx.env {
-            Some(env) => {
-                let point = env
-                    .write_inputs(self.core.t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut inputs)
-                    .map_err(RhsError::Environment)?;
-                if self.params.external_atmosphere {
-                    self.core.atmosphere.at(y[Z])?
-                } else {
-                    point.air
-                }
+        let (inputs, atm) = match ctx.env {
+            Some(_) => {
+                let s = ctx.sample(self.core.t, y)?;
+                (s.inputs, s.air)
             }
-            None => self.core.atmosphere.at(y[Z])?,
+            None => (self.core.inputs, ctx.air(self.core.t, y)?),
         };
         let gs = thermal::gas_state(self.core.modes, &ctx.inventory(y, atm.p));
         let (dp_sp, dp_zp) = gauge_pressures(&gs, atm.p);
@@ -1615,7 +1707,11 @@ impl Simulation {
             sp_overpressure: dp_sp > self.params.dp_sp_max,
             zp_overpressure: dp_zp > self.params.dp_zp_max,
             pump_stalled: inputs.pump_cmd > 0.0 && dp_sp >= PUMP_STALL_FRACTION * self.params.dp_pump_shutoff,
-            zp_exhausted: ctx.transfer(&inputs, &gs, y).pump_starved,
+            // (the pump's flow alone: the flags need neither the vent nor the enthalpies)
+            zp_exhausted: {
+                let (state, hardware) = ctx.transfer_args(&inputs, &gs, y);
+                transfer::pump_flow(&state, &hardware).1
+            },
             // The direct sun is on while it is above the horizon (paper Eq. 21).
             sun_up: inputs.sun_zenith < std::f64::consts::FRAC_PI_2,
             sp_burst: self.core.flags.sp_burst,
@@ -1660,13 +1756,13 @@ impl Simulation {
 
     /// The full right-hand-side evaluation at the current time (forces, flows, shape).
     pub fn evaluation(&self) -> Result<Evaluation, RhsError> {
-        self.ctx().evaluate(self.core.modes, &self.core.y, self.core.t)
+        self.ctx().evaluate_with(self.core.modes, &self.core.y, self.core.t, Purpose::Full)
     }
 
     fn compute_outputs(&self) -> Result<Outputs, RhsError> {
         let y = &self.core.y;
         let modes = self.core.modes;
-        let e = self.ctx().evaluate_with(modes, y, self.core.t, false)?;
+        let e = self.ctx().evaluate_with(modes, y, self.core.t, Purpose::Outputs)?;
         let gs = e.gas;
         let (dp_sp, dp_zp) = gauge_pressures(&gs, e.atm.p);
         let o = Outputs {
@@ -1755,8 +1851,14 @@ impl Simulation {
         let backup = self.core.clone();
         let was = self.core.flags;
         let t0 = self.core.t;
-        let result = self.advance(t_end, &inputs).and_then(|report| {
-            let now = self.flags().map_err(|error| StepError::Integration {
+        // The last sample, kept in the simulation between steps (a `Cell` there would not
+        // be `Sync`); only the built-in environment's is worth copying.
+        let memo = Memo { sample: Cell::new(None), air: Cell::new(self.air_at) };
+        if self.env.is_some() {
+            memo.sample.set(self.sample.take());
+        }
+        let result = self.advance(t_end, &inputs, &memo).and_then(|report| {
+            let now = self.flags(Some(&memo)).map_err(|error| StepError::Integration {
                 t: t0,
                 error: IntegratorError::Rhs { t: t_end, error },
             })?;
@@ -1764,6 +1866,10 @@ impl Simulation {
         });
         match result {
             Ok((mut report, now)) => {
+                self.air_at = memo.air.get();
+                if self.env.is_some() {
+                    self.sample = memo.sample.into_inner();
+                }
                 self.core.flags = now;
                 self.outputs = OnceLock::new();
                 report.warnings = warnings;
@@ -1784,7 +1890,7 @@ impl Simulation {
         }
     }
 
-    fn advance(&mut self, t_end: f64, inputs: &Inputs) -> Result<StepReport, StepError> {
+    fn advance(&mut self, t_end: f64, inputs: &Inputs, memo: &Memo) -> Result<StepReport, StepError> {
         let mut report = StepReport::default();
         let external = self.params.external_atmosphere;
         let t0 = self.core.t;
@@ -1807,7 +1913,9 @@ impl Simulation {
             // Restart from the communication point (the step past it used the old inputs).
             let mut y = self.core.y;
             let mut modes = self.core.modes;
-            self.ctx().settle(&mut modes, &mut y, t0, &mut report).map_err(rhs_err)?;
+            Ctx { memo: Some(memo), ..self.ctx() }
+                .settle(&mut modes, &mut y, t0, &mut report)
+                .map_err(rhs_err)?;
             if modes == self.core.modes && y == self.core.y {
                 // The solution is continuous across an input change: keep the step size
                 // and the controller's error history (`Dopri5::resume`).
@@ -1830,6 +1938,7 @@ impl Simulation {
             atmosphere: &core.atmosphere,
             inputs: &core.inputs,
             env: env.as_deref(),
+            memo: Some(memo),
         };
         // A short communication step right after an input change: one low-order step to
         // t_end if its estimate allows (see SHORT_STEP_FRACTION).
@@ -1868,7 +1977,7 @@ impl Simulation {
                 core.ode.cut(te).map_err(|e| integration(IntegratorError::InvalidInput(e)))?;
                 core.y = *core.ode.y();
                 core.t = te;
-                self.core.flags = Flags { sp_burst: true, ..self.flags().map_err(rhs_err)? };
+                self.core.flags = Flags { sp_burst: true, ..self.flags(Some(memo)).map_err(rhs_err)? };
                 self.outputs = OnceLock::new();
                 let burst_pressure = self.params.sp_burst_factor * self.params.dp_sp_max;
                 return Err(StepError::SpBurst { t: te, burst_pressure });

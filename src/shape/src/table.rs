@@ -97,7 +97,7 @@ impl Axis {
             return (0, [1.0, 0.0, 0.0, 0.0]);
         }
         let u = ((v - self.lo) / (self.hi - self.lo) * (self.n - 1) as f64).clamp(0.0, (self.n - 1) as f64);
-        let i = (u.floor() as usize).min(self.n - 2);
+        let i = (u as usize).min(self.n - 2); // u >= 0: truncation is floor
         let t = u - i as f64;
         (i, [1.0 - t, t, 0.0, 0.0])
     }
@@ -113,7 +113,7 @@ impl Axis {
         if n == 2 {
             return (0, [1.0 - u, u, 0.0, 0.0]);
         }
-        let i = (u.floor() as usize).min(n - 2);
+        let i = (u as usize).min(n - 2); // u >= 0: truncation is floor
         let t = u - i as f64;
         let (t2, t3) = (t * t, t * t * t);
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
@@ -128,6 +128,21 @@ impl Axis {
             (i - 1, [-0.5 * h10, h00 - 0.5 * h11, h01 + 0.5 * h10, 0.5 * h11])
         }
     }
+}
+
+/// The packed values [`ShapeFields::Thermal`] interpolates.
+const THERMAL_FIELDS: [usize; 6] = [I_BETA, I_RMAX, I_ASIDE, I_A3, I_A4, I_SW];
+
+/// Which outputs a shape evaluation computes ([`ShapeModel::eval_fields`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeFields {
+    /// Every output ([`ShapeModel::eval`]).
+    All,
+    /// What the heat balance and the drag read: the node areas and film masses, A_top,
+    /// A_side, r_max, beta, s_widest and the convective lengths. Above the table's floor the
+    /// interpolant skips z_p, s_l and the height (NaN) and the branch-gap test (`bridged`
+    /// false): a third fewer interpolated values.
+    Thermal,
 }
 
 /// A load's first node and spline weights on the two load axes (x = ln rho_diff, y = M_net).
@@ -512,12 +527,8 @@ impl ShapeModel {
 
     /// A per-load-column value interpolated over the load axes like the table itself.
     fn col_interp(&self, col: &[f64], rho_diff: f64, m_net: f64) -> f64 {
-        self.col_interp_by(|c| col[c], rho_diff, m_net)
-    }
-
-    /// [`ShapeModel::col_interp`] of a per-column value given by `f(column)`.
-    fn col_interp_by(&self, f: impl Fn(usize) -> f64, rho_diff: f64, m_net: f64) -> f64 {
-        self.col_at_by(f, &self.load_point(rho_diff, m_net))
+        let [v] = self.cols_at([col], &self.load_point(rho_diff, m_net));
+        v
     }
 
     /// The spline weights of a load on the two load axes: computed once per evaluation and
@@ -530,21 +541,19 @@ impl ShapeModel {
         LoadPoint { sx, wx, sy, wy }
     }
 
-    /// A per-load-column value interpolated over the load axes at the load `lp`.
-    fn col_at(&self, col: &[f64], lp: &LoadPoint) -> f64 {
-        self.col_at_by(|c| col[c], lp)
-    }
-
-    /// [`ShapeModel::col_at`] of a per-column value given by `f(column)`.
-    fn col_at_by(&self, f: impl Fn(usize) -> f64, lp: &LoadPoint) -> f64 {
+    /// Per-load-column values interpolated over the load axes at the load `lp`, in one pass.
+    #[inline]
+    fn cols_at<const K: usize>(&self, cols: [&[f64]; K], lp: &LoadPoint) -> [f64; K] {
         let LoadPoint { sx, wx, sy, wy } = *lp;
-        let mut v = 0.0;
-        for (a, &wa) in wx.iter().enumerate() {
-            for (b, &wb) in wy.iter().enumerate() {
+        let (nx, ny) = (self.t.ax.n, self.t.ay.n);
+        let mut v = [0.0; K];
+        for (a, &wa) in wx[..(nx - sx).min(4)].iter().enumerate() {
+            for (b, &wb) in wy[..(ny - sy).min(4)].iter().enumerate() {
                 if wa * wb != 0.0 {
-                    v += wa
-                        * wb
-                        * f((sx + a).min(self.t.ax.n - 1) * self.t.ay.n + (sy + b).min(self.t.ay.n - 1));
+                    let c = (sx + a) * ny + sy + b;
+                    for k in 0..K {
+                        v[k] += wa * wb * cols[k][c];
+                    }
                 }
             }
         }
@@ -575,9 +584,7 @@ impl ShapeModel {
 
     /// (rho_diff, M_net) of a load, checked against the table's range.
     fn load_coords(&self, load: &ShapeLoad) -> Result<(f64, f64), ShapeError> {
-        LoadGroups::new(&self.design, load)?;
-        let rho_diff = load.rho_atm - load.rho_zp_gas;
-        let m_net = self.design.m_net(load.m_sp_gas, load.rho_zp_gas);
+        let (rho_diff, m_net) = LoadGroups::load_coords(&self.design, load)?;
         let tol = 1e-9;
         let [r0, r1] = self.t.range.rho_diff;
         if rho_diff < r0 * (1.0 - tol) || rho_diff > r1 * (1.0 + tol) {
@@ -624,13 +631,20 @@ impl ShapeModel {
     /// "Necked regime"), clamped below its range. Errors for invalid inputs and loads
     /// outside the table's range only.
     pub fn eval(&self, load: &ShapeLoad) -> Result<ShapeOutput, ShapeError> {
+        self.eval_fields(load, ShapeFields::All)
+    }
+
+    /// [`ShapeModel::eval`] of the outputs `fields` asks for: with [`ShapeFields::Thermal`]
+    /// the fields it names are those of `eval` to the bit, the others NaN (and `bridged`
+    /// false) above the table's floor; below it every field is computed.
+    pub fn eval_fields(&self, load: &ShapeLoad, fields: ShapeFields) -> Result<ShapeOutput, ShapeError> {
         let (rho_diff, m_net) = self.load_coords(load)?;
         let v_max = self.v_max();
         if load.v_total >= v_max {
             return Ok(self.t.full);
         }
         let lp = self.load_point(rho_diff, m_net);
-        let v_lo = self.col_at(&self.t.v_lo, &lp);
+        let [v_lo, v_ref] = self.cols_at([&self.t.v_lo, &self.t.v_ref], &lp);
         if load.v_total < v_lo {
             // tau = 1 is exactly fill_coord(v_lo): the floor shape equals the table's value
             // at v_lo, so the extension starts continuously.
@@ -640,10 +654,22 @@ impl ShapeModel {
             }
             return Ok(self.low_fill(&floor, rho_diff, m_net, load.v_total, v_lo));
         }
-        let tau = fill_coord(load.v_total, v_lo, self.col_at(&self.t.v_ref, &lp), v_max);
-        let mut out = self.unpack(&self.interp_at(&lp, tau), load.v_total);
-        out.bridged = self.in_gap(&lp, load.v_total);
-        Ok(out)
+        let tau = fill_coord(load.v_total, v_lo, v_ref, v_max);
+        Ok(match fields {
+            ShapeFields::All => {
+                let mut out = self.unpack(&self.interp_at(&lp, tau), load.v_total);
+                out.bridged = self.in_gap(&lp, load.v_total);
+                out
+            }
+            ShapeFields::Thermal => {
+                let v = self.interp_fields(&lp, tau, THERMAL_FIELDS);
+                let mut packed = [f64::NAN; NV];
+                for (k, &i) in THERMAL_FIELDS.iter().enumerate() {
+                    packed[i] = v[k];
+                }
+                self.unpack(&packed, load.v_total)
+            }
+        })
     }
 
     /// True inside the (interpolated) branch gap of the load: the table bridges it.
@@ -651,8 +677,7 @@ impl ShapeModel {
         if self.t.gap_lo.len() != self.t.v_lo.len() {
             return false;
         }
-        let lo = self.col_at(&self.t.gap_lo, lp);
-        let hi = self.col_at(&self.t.gap_hi, lp);
+        let [lo, hi] = self.cols_at([&self.t.gap_lo, &self.t.gap_hi], lp);
         v_total > lo && v_total < hi
     }
 
@@ -785,30 +810,35 @@ impl ShapeModel {
     /// Table interpolant of the packed values at the load `lp` and fill coordinate `tau`.
     #[inline]
     fn interp_at(&self, lp: &LoadPoint, tau: f64) -> [f64; NV] {
+        self.interp_fields(lp, tau, [I_BETA, I_ZP, I_SL, I_RMAX, I_ASIDE, I_A3, I_A4, I_SW, I_H])
+    }
+
+    /// The table interpolant of the packed values `fields` (in that order) at the load `lp`
+    /// and fill coordinate `tau`: each one the same sum in the same order, whichever the
+    /// other fields.
+    #[inline(always)]
+    fn interp_fields<const K: usize>(&self, lp: &LoadPoint, tau: f64, fields: [usize; K]) -> [f64; K] {
         let LoadPoint { sx, wx, sy, wy } = *lp;
         let (st, wt) = self.t.at.weights(tau);
         let (nx, ny, nt) = (self.t.ax.n, self.t.ay.n, self.t.at.n);
-        let mut acc = [0.0; NV];
-        for (a, &wa) in wx.iter().enumerate() {
+        // the weights past an axis' last node are zero: each column's fill nodes are one
+        // slice, and a zero weight adds nothing to the sums
+        let wt = &wt[..(nt - st).min(4)];
+        let mut acc = [0.0; K];
+        for (a, &wa) in wx[..(nx - sx).min(4)].iter().enumerate() {
             if wa == 0.0 {
                 continue;
             }
-            let ix = (sx + a).min(nx - 1);
-            for (b, &wb) in wy.iter().enumerate() {
+            for (b, &wb) in wy[..(ny - sy).min(4)].iter().enumerate() {
                 let wab = wa * wb;
                 if wab == 0.0 {
                     continue;
                 }
-                let iy = (sy + b).min(ny - 1);
-                let base = (ix * ny + iy) * nt;
-                for (c, &wc) in wt.iter().enumerate() {
+                let base = ((sx + a) * ny + sy + b) * nt + st;
+                for (node, &wc) in self.t.data[base..base + wt.len()].iter().zip(wt) {
                     let w = wab * wc;
-                    if w == 0.0 {
-                        continue;
-                    }
-                    let node = &self.t.data[base + (st + c).min(nt - 1)];
-                    for k in 0..NV {
-                        acc[k] += w * node[k];
+                    for k in 0..K {
+                        acc[k] += w * node[fields[k]];
                     }
                 }
             }
