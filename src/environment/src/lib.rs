@@ -490,7 +490,8 @@ impl Environment {
                 // The ground's emission through the air below the aerobot, at the layer's
                 // mid-height temperature ("Longwave").
                 let z_mid = 0.5 * (z.max(p.z_ground) + p.z_ground);
-                let t_layer = self.boundary_layer_air(&bl, z_mid, &self.atmosphere.at(z_mid)?)?.t;
+                let free_mid = self.atmosphere.at(z_mid)?;
+                let t_layer = bl.temperature(z_mid, free_mid.t, free_mid.dtdz).0;
                 s.e_ir_up = earth::longwave_up_through_layer(
                     earth::longwave_up(p.ground_emissivity, t_g, down_g),
                     down_g,

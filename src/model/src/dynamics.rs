@@ -36,12 +36,13 @@ pub fn acceleration(m_total: f64, m_virtual: f64, f_buoyancy: f64, g: f64, f_dra
 }
 
 /// Rates of latitude and longitude [rad/s] for the horizontal velocity `v_east`, `v_north`
-/// [m/s] at altitude `z` over a sphere of radius `radius`: `dlat/dt = v_n/(R+z)`,
-/// `dlon/dt = v_e/((R+z) cos lat)`. The cosine is floored at 1e-9 (the pole itself is a
-/// coordinate singularity; a balloon within 6 mm of a pole is not a use case).
-pub fn position_rates(v_east: f64, v_north: f64, lat: f64, z: f64, radius: f64) -> (f64, f64) {
+/// [m/s] at altitude `z` over a sphere of radius `radius`, given `cos_lat`, the cosine of
+/// the latitude: `dlat/dt = v_n/(R+z)`, `dlon/dt = v_e/((R+z) cos lat)`. The cosine is
+/// floored at 1e-9 (the pole itself is a coordinate singularity; a balloon within 6 mm of a
+/// pole is not a use case).
+pub fn position_rates(v_east: f64, v_north: f64, cos_lat: f64, z: f64, radius: f64) -> (f64, f64) {
     let r = radius + z;
-    let cos_lat = lat.cos().abs().max(1e-9);
+    let cos_lat = cos_lat.abs().max(1e-9);
     (v_north / r, v_east / (r * cos_lat))
 }
 
@@ -100,12 +101,12 @@ mod tests {
     fn one_circumnavigation_of_the_equator() {
         let radius = 6_051_800.0;
         let z = 55_000.0;
-        let (dlat, dlon) = position_rates(60.0, 0.0, 0.0, z, radius);
+        let (dlat, dlon) = position_rates(60.0, 0.0, 0f64.cos(), z, radius);
         assert_eq!(dlat, 0.0);
         let period = 2.0 * std::f64::consts::PI / dlon;
         assert!((period - 2.0 * std::f64::consts::PI * (radius + z) / 60.0).abs() < 1e-6);
         // At 60 degrees latitude a parallel is half as long.
-        let (_, dlon60) = position_rates(60.0, 0.0, 60f64.to_radians(), z, radius);
+        let (_, dlon60) = position_rates(60.0, 0.0, 60f64.to_radians().cos(), z, radius);
         assert!((dlon60 / dlon - 2.0).abs() < 1e-12);
     }
 }

@@ -36,8 +36,24 @@ pub struct Irradiance {
     pub ir_up: f64,
     /// Downwelling infrared (sky) [W/m2].
     pub ir_down: f64,
-    /// Solar zenith angle [rad].
-    pub sun_zenith: f64,
+    /// Cosine and sine of the solar zenith angle (the beam's geometry, Eq. 21), kept
+    /// instead of the angle so that a caller whose sun holds over a step computes them
+    /// once ([`Irradiance::sun_trig`]).
+    pub cos_zenith: f64,
+    pub sin_zenith: f64,
+}
+
+impl Irradiance {
+    /// `(cos, sin)` of the solar zenith angle `zenith` [rad], as the fields want them.
+    pub fn sun_trig(zenith: f64) -> (f64, f64) {
+        (zenith.cos(), zenith.sin())
+    }
+
+    /// This irradiance with the sun at `zenith` [rad].
+    pub fn with_zenith(self, zenith: f64) -> Self {
+        let (cos_zenith, sin_zenith) = Self::sun_trig(zenith);
+        Self { cos_zenith, sin_zenith, ..self }
+    }
 }
 
 /// Solar heat absorbed by the envelope nodes [W], paper Eq. 21 (index 0..3 = nodes 1..4).
@@ -51,12 +67,9 @@ pub struct Irradiance {
 /// Node 2 lies inside the ZP and receives no solar. All outer faces are ZP film,
 /// absorptivity `alpha`.
 pub fn solar(alpha: f64, area: &[f64; 4], e: &Irradiance) -> [f64; 4] {
-    let cos_z = e.sun_zenith.cos();
-    let (direct_top, direct_side) = if cos_z > 0.0 {
-        (e.solar_direct * cos_z, e.solar_direct * e.sun_zenith.sin().abs())
-    } else {
-        (0.0, 0.0)
-    };
+    let cos_z = e.cos_zenith;
+    let (direct_top, direct_side) =
+        if cos_z > 0.0 { (e.solar_direct * cos_z, e.solar_direct * e.sin_zenith.abs()) } else { (0.0, 0.0) };
     [
         alpha * area[0] * e.solar_up,
         0.0,
@@ -368,8 +381,10 @@ mod tests {
             solar_down: 0.0,
             ir_up: 0.0,
             ir_down: 0.0,
-            sun_zenith: 60f64.to_radians(),
-        };
+            cos_zenith: 0.0,
+            sin_zenith: 0.0,
+        }
+        .with_zenith(60f64.to_radians());
         let q = solar(0.1, &a, &e);
         assert!((q[0] - 0.1 * 2.0 * 200.0).abs() < 1e-12);
         assert_eq!(q[1], 0.0);
@@ -377,7 +392,7 @@ mod tests {
         assert!((q[2] - side).abs() < 1e-9);
         assert!((q[3] - 0.1 * 30.0 * 500.0).abs() < 1e-9);
         // Sun below the horizon: only the upwelling part stays.
-        let night = solar(0.1, &a, &Irradiance { sun_zenith: 100f64.to_radians(), ..e });
+        let night = solar(0.1, &a, &e.with_zenith(100f64.to_radians()));
         assert_eq!(night[3], 0.0);
         assert!((night[2] - 0.1 * 20.0 * 100.0).abs() < 1e-12);
         // Zero absorptivity: nothing.
@@ -385,7 +400,7 @@ mod tests {
         // Diffuse sky light D: the top gains alpha A_top D, the side alpha A_side D/2, the
         // bottom nothing, by day and by night alike.
         for zen in [60.0, 100.0] {
-            let base = Irradiance { sun_zenith: f64::to_radians(zen), ..e };
+            let base = e.with_zenith(f64::to_radians(zen));
             let lit = solar(0.1, &a, &Irradiance { solar_down: 80.0, ..base });
             let q0 = solar(0.1, &a, &base);
             assert_eq!(lit[0], q0[0]);
@@ -517,7 +532,8 @@ mod tests {
                 solar_down: 0.0,
                 ir_up: 420.0,
                 ir_down: 330.0,
-                sun_zenith: 1.0,
+                cos_zenith: 1f64.cos(),
+                sin_zenith: 1f64.sin(),
             },
             alpha_zp: 0.08,
             eps_zp: 0.52,

@@ -611,6 +611,11 @@ struct Ctx<'a> {
 struct Memo {
     sample: Cell<Option<Sample>>,
     air: Cell<Option<(f64, AtmState)>>,
+    /// The last solar zenith angle the right-hand side met and its (cos, sin): with the
+    /// inputs held over a step every evaluation has the same sun.
+    sun: Cell<Option<(f64, (f64, f64))>>,
+    /// The last latitude and its cosine: without a meridional wind the latitude holds.
+    lat: Cell<Option<(f64, f64)>>,
 }
 
 /// The inputs and the air at one time and place as the event functions and the flags read
@@ -640,6 +645,35 @@ impl Sample {
 const GAS: Gas = HELIUM;
 
 impl Ctx<'_> {
+    /// `(cos, sin)` of the sun's zenith angle `zenith`, from the memo when the last
+    /// evaluation had the same sun (bit for bit what [`Irradiance::sun_trig`] gives).
+    fn sun_trig(&self, zenith: f64) -> (f64, f64) {
+        if let Some((z, trig)) = self.memo.and_then(|m| m.sun.get()) {
+            if z.to_bits() == zenith.to_bits() {
+                return trig;
+            }
+        }
+        let trig = Irradiance::sun_trig(zenith);
+        if let Some(m) = self.memo {
+            m.sun.set(Some((zenith, trig)));
+        }
+        trig
+    }
+
+    /// `cos(lat)`, from the memo when the last evaluation had the same latitude.
+    fn cos_lat(&self, lat: f64) -> f64 {
+        if let Some((l, c)) = self.memo.and_then(|m| m.lat.get()) {
+            if l.to_bits() == lat.to_bits() {
+                return c;
+            }
+        }
+        let c = lat.cos();
+        if let Some(m) = self.memo {
+            m.lat.set(Some((lat, c)));
+        }
+        c
+    }
+
     fn inventory(&self, y: &[f64; N], p_atm: f64) -> GasInventory {
         GasInventory {
             m_zp: y[MZP],
@@ -822,6 +856,7 @@ impl Ctx<'_> {
             };
             let area = shape.node_area;
             let temps = [y[T1], y[T1 + 1], y[T1 + 2], y[T1 + 3], y[TZP], y[TSP]];
+            let (cos_zenith, sin_zenith) = self.sun_trig(inp.sun_zenith);
             let hf = heat::heat_flows(&HeatInput {
                 area,
                 t: temps,
@@ -831,7 +866,8 @@ impl Ctx<'_> {
                     solar_down: inp.e_solar_down,
                     ir_up: inp.e_ir_up,
                     ir_down: inp.e_ir_down,
-                    sun_zenith: inp.sun_zenith,
+                    cos_zenith,
+                    sin_zenith,
                 },
                 alpha_zp: p.alpha_zp,
                 eps_zp: p.eps_zp,
@@ -905,7 +941,8 @@ impl Ctx<'_> {
         let f_drag = dynamics::drag(atm.rho, v_rel, p.cd_side, shape.a_side, p.cd_top, shape.a_top);
         if !modes.on_ground {
             let acc = dynamics::acceleration(m_total, m_v, f_b, g, f_drag);
-            let (dlat, dlon) = dynamics::position_rates(y[VE], y[VN], y[LAT], z, self.fixed.radius);
+            let cos_lat = self.cos_lat(y[LAT]);
+            let (dlat, dlon) = dynamics::position_rates(y[VE], y[VN], cos_lat, z, self.fixed.radius);
             dy[Z] = y[VZ];
             dy[VZ] = acc[2];
             dy[LAT] = dlat;
@@ -1853,7 +1890,12 @@ impl Simulation {
         let t0 = self.core.t;
         // The last sample, kept in the simulation between steps (a `Cell` there would not
         // be `Sync`); only the built-in environment's is worth copying.
-        let memo = Memo { sample: Cell::new(None), air: Cell::new(self.air_at) };
+        let memo = Memo {
+            sample: Cell::new(None),
+            air: Cell::new(self.air_at),
+            sun: Cell::new(None),
+            lat: Cell::new(None),
+        };
         if self.env.is_some() {
             memo.sample.set(self.sample.take());
         }

@@ -122,7 +122,9 @@ pub struct GasTransfer {
     pub pump_starved: bool,
     /// Vent mass flow SP -> ZP [kg/s] (Eq. 4).
     pub mdot_vent: f64,
-    /// Pump outlet temperature [K] (Eq. 17).
+    /// Pump outlet temperature [K] (Eq. 17); the inlet's when the pump moves no gas (the
+    /// compression's power `pow` is then not evaluated: every enthalpy flow it enters is
+    /// zero).
     pub t_pump_out: f64,
     /// dm_SP/dt [kg/s] (Eq. 5).
     pub dm_sp: f64,
@@ -193,7 +195,8 @@ pub fn gas_transfer(s: &TransferState, hw: &TransferHardware) -> GasTransfer {
     let (mdot_pump, pump_starved) = pump_flow(s, hw);
     let mdot_vent =
         vent_mass_flow(s.vent_cmd, hw.cd_vent, hw.d_vent, rho_sp, s.p_sp - s.p_zp, hw.dp_vent_linear);
-    let t_pump_out = pump_outlet_temperature(s.t_zp, s.p_sp, s.p_zp, gamma);
+    let t_pump_out =
+        if mdot_pump == 0.0 { s.t_zp } else { pump_outlet_temperature(s.t_zp, s.p_sp, s.p_zp, gamma) };
     let h_pump_in = mdot_pump * hw.cp * s.t_zp;
     let h_pump_out = mdot_pump * hw.cp * t_pump_out;
     let h_vent = mdot_vent * hw.cp * s.t_sp;

@@ -49,6 +49,8 @@ pub struct InflatedGeometry {
     /// [`InflatedGeometry::area_below`], evaluated in every right-hand side through the film
     /// masses, does not recompute them.
     areas: [f64; 3],
+    /// `alpha.sin_cos()`, derived likewise: the cone's zone areas and points read it.
+    sin_cos_alpha: (f64, f64),
 }
 
 /// The stored form of [`InflatedGeometry`]: its fields without the derived areas.
@@ -69,9 +71,11 @@ struct StoredGeometry {
 impl From<StoredGeometry> for InflatedGeometry {
     fn from(g: StoredGeometry) -> Self {
         let StoredGeometry { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct } = g;
-        let mut out = Self { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct, areas: [0.0; 3] };
+        let sin_cos_alpha = alpha.sin_cos();
+        let mut out =
+            Self { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct, areas: [0.0; 3], sin_cos_alpha };
         // (as area_below computed them)
-        let (_, ca) = alpha.sin_cos();
+        let (_, ca) = sin_cos_alpha;
         let a1 = 2.0 * PI * r_b * z1;
         let a2 = a1 + PI * (r_b * ca + r_t * ca) * (s2 - s1);
         out.areas = [a1, a2, 0.0];
@@ -164,7 +168,7 @@ impl InflatedGeometry {
             (self.r_b * phi.sin(), self.r_b * (1.0 - phi.cos()), FRAC_PI_2 - phi)
         } else if s <= self.s2 {
             let d = s - self.s1;
-            let (sa, ca) = self.alpha.sin_cos();
+            let (sa, ca) = self.sin_cos_alpha;
             (self.r_b * ca + d * sa, self.z1 + d * ca, self.alpha)
         } else {
             let psi = self.psi(s);
@@ -199,7 +203,7 @@ impl InflatedGeometry {
             return cap(self.r_b, self.point(s).z);
         }
         let v1 = cap(self.r_b, self.z1);
-        let ca = self.alpha.cos();
+        let ca = self.sin_cos_alpha.1;
         let r1 = self.r_b * ca;
         if s <= self.s2 {
             let p = self.point(s);
@@ -223,7 +227,7 @@ impl InflatedGeometry {
         }
         let [a1, a2, _] = self.areas;
         if s <= self.s2 {
-            let (sa, ca) = self.alpha.sin_cos();
+            let (sa, ca) = self.sin_cos_alpha;
             let r1 = self.r_b * ca;
             let d = s - self.s1;
             return a1 + PI * (2.0 * r1 + d * sa) * d;
@@ -239,7 +243,7 @@ impl InflatedGeometry {
             return seg(self.r_b, z - self.r_b) - seg(self.r_b, -self.r_b);
         }
         let p1 = seg(self.r_b, self.z1 - self.r_b) - seg(self.r_b, -self.r_b);
-        let ca = self.alpha.cos();
+        let ca = self.sin_cos_alpha.1;
         let r1 = self.r_b * ca;
         if s <= self.s2 {
             let p = self.point(s);
