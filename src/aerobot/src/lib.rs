@@ -418,8 +418,13 @@ impl Fmi2Model for Aerobot {
     }
 
     fn deserialize_state(bytes: &[u8]) -> Result<Self::State, String> {
-        let saved: SavedAerobotState =
-            postcard::from_bytes(bytes).map_err(|e| format!("the saved aerobot state is corrupt: {e}"))?;
+        let (saved, rest): (SavedAerobotState, &[u8]) =
+            postcard::take_from_bytes(bytes).map_err(|e| format!("the saved aerobot state is corrupt: {e}"))?;
+        // Bytes after the state are not the FMU's: a state with its simulation's tag
+        // patched to None decoded with the simulation's bytes left over (fuzz/README.md).
+        if !rest.is_empty() {
+            return Err(format!("the saved aerobot state is corrupt: {} bytes after its end", rest.len()));
+        }
         // Bytes with a valid checksum can still hold values no fmi2Set* call could have
         // made (found by fuzz/deserialize_state): refuse them, naming the variable.
         let invalid = |e: String| format!("the saved aerobot state is invalid: {e}");
@@ -483,6 +488,21 @@ mod tests {
         let mut bytes = Vec::new();
         Aerobot::serialize_state(&ok, &mut bytes);
         assert!(Aerobot::deserialize_state(&bytes).is_ok());
+    }
+
+    /// Regression for fuzz/deserialize_state: a state followed by bytes it does not hold
+    /// (a saved simulation whose Option tag was patched to None leaves the simulation's
+    /// bytes behind, and reading the outputs of that state then built a shape table for
+    /// its patched parameters) is refused.
+    #[test]
+    fn a_restored_state_with_bytes_after_its_end_is_refused() {
+        let state = AerobotState { values: ModelValues::default(), sim: None, start_time: 0.0 };
+        let mut bytes = Vec::new();
+        Aerobot::serialize_state(&state, &mut bytes);
+        assert!(Aerobot::deserialize_state(&bytes).is_ok());
+        bytes.extend_from_slice(&[0, 0, 0]);
+        let e = Aerobot::deserialize_state(&bytes).err().expect("refused");
+        assert!(e.contains("3 bytes after its end"), "{e}");
     }
 
     #[test]
