@@ -2,8 +2,9 @@
 //! design-point resources, the GUID), called through the library's exported FMI 2.0
 //! functions exactly as a C importer calls them.
 //!
-//! The FMU's two builds differ only in `resources/preset.toml` (docs/architecture.md), so
-//! a preset directory under the system temp directory stands in for an unpacked FMU.
+//! The FMU's two builds differ only in `resources/preset.toml` and the shape table baked
+//! from it (docs/architecture.md), so a directory holding both under the system temp
+//! directory stands in for an unpacked FMU.
 #![feature(c_variadic)]
 
 use std::ffi::{c_char, c_void, CStr, CString};
@@ -41,8 +42,8 @@ impl Preset {
     }
 }
 
-/// A resources directory holding the preset as the FMU's `resources/preset.toml`, its
-/// file URI (NUL-terminated) and the GUID the FMU computes for it.
+/// A resources directory holding the preset as the FMU's `resources/preset.toml` and its
+/// baked shape table (`resources/shape-table.bin`), its file URI (NUL-terminated) and the GUID the FMU computes for it.
 pub struct Resources {
     pub dir: PathBuf,
     pub uri: CString,
@@ -54,6 +55,10 @@ fn make_resources(p: Preset) -> Resources {
         std::env::temp_dir().join(format!("aerobot-fuzz-{}-{}", std::process::id(), p.name()));
     std::fs::create_dir_all(&dir).expect("create the resources directory");
     std::fs::write(dir.join(aerobot::PRESET_FILE), p.toml()).expect("write preset.toml");
+    // The preset's shape table over its design range, as fmu-build ships it: instances
+    // inside the design range find it in the cache, where it is never evicted.
+    let baked = fmu_build::bake::shape_table(p.toml()).expect("the preset's table builds");
+    std::fs::write(dir.join(aerobot::SHAPE_TABLE_FILE), baked).expect("write the shape table");
     let uri = CString::new(format!("file://{}", dir.display())).expect("no NUL in a temp path");
     let guid = <aerobot::Aerobot as Fmi2Model>::guid(Some(&dir)).expect("the preset loads");
     Resources {
@@ -156,6 +161,15 @@ pub fn variables() -> &'static [Var] {
             })
             .collect()
     })
+}
+
+/// The value reference of the variable `name` of the table.
+pub fn vr_of(name: &str) -> u32 {
+    table::table()
+        .iter()
+        .find(|e| e.name == name)
+        .unwrap_or_else(|| panic!("no variable {name} in the table"))
+        .value_reference
 }
 
 /// One past the largest value reference of the table.
