@@ -8,11 +8,29 @@
 //!   rest applied as patches of 3 bytes (offset high, offset low scaled over the state,
 //!   new byte) and the CRC recomputed, so that the model's decoder sees plausible, almost
 //!   valid states. Byte 0 bit 1 selects the Venus preset, bits 2.. the step size.
+//!
+//! The step that follows a restore is bounded. A patched state can hold a legal but extreme
+//! parameter (a heat capacity or `h_max` of 1e-8) that makes the integrator crawl; its step
+//! then ends at the FMU's budget of 100 000 integrator steps (`TooManyInternalSteps`,
+//! fmi2Discard), seconds of integration, and a corpus of such inputs ran at tens of
+//! executions per second (fuzz/README.md). So the step is at most `SHORT` and at most `REACH`
+//! times the restored `h_max`, except in the long mode: one input in `LONG_ONE_IN` (by the
+//! CRC-32 of the whole input, so that the mutants of a long-mode input are mostly short)
+//! steps the full length byte 0 chose, up to 600 s, whatever `h_max` is.
 #![no_main]
 
 use aerobot_fuzz::*;
 use libfuzzer_sys::fuzz_target;
 use std::ptr::null_mut;
+
+/// The longest step after a restore outside the long mode [s]: 1 s reaches the first
+/// integrator steps, events and getters of a restored state in well under a millisecond.
+const SHORT: f64 = 1.0;
+/// Most `h_max` lengths the step reaches outside the long mode (a restored `h_max` of 1e-8
+/// costs about this many integrator steps, not the FMU's budget).
+const REACH: f64 = 100.0;
+/// One input in this many takes the long mode.
+const LONG_ONE_IN: u32 = 64;
 
 struct Instances {
     nevada: fmi2Component,
@@ -90,7 +108,16 @@ fuzz_target!(|data: &[u8]| {
         get_all(c, "after fmi2SetFMUstate");
         let mut t = 0.0;
         fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t);
-        let h = [1e-3, 1.0, 60.0, 600.0][(mode >> 2 & 3) as usize];
+        let h: f64 = [1e-3, 1.0, 60.0, 600.0][(mode >> 2 & 3) as usize];
+        let h = if crc32fast::hash(data) % LONG_ONE_IN == 0 {
+            h
+        } else {
+            static H_MAX: std::sync::OnceLock<fmi2ValueReference> = std::sync::OnceLock::new();
+            let vr = *H_MAX.get_or_init(|| vr_of("h_max"));
+            let mut h_max = 0.0;
+            assert_eq!(fmi2GetReal(c, &vr, 1, &mut h_max), fmi2OK, "h_max of a restored state");
+            h.min(SHORT).min(REACH * h_max)
+        };
         let st = fmi2DoStep(c, t, h, fmi2True);
         assert!(
             st != fmi2Fatal,
