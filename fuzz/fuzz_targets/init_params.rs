@@ -55,11 +55,13 @@ const TABLE: [&str; 11] = [
 /// the launch moves its air as the parameters above do).
 const START_SPAN: i16 = 600;
 
-/// The length of the two steps after initialization outside the long mode [s]. A legal
-/// but extreme parameter (a drag coefficient of 1e9, a convection scale of 1e6) makes the
-/// integrator crawl; two 60 s steps then end at the FMU's budget of 100 000 integrator
-/// steps, seconds each, two 1 s steps take at most a few hundred milliseconds.
-const SHORT: f64 = 1.0;
+/// The length of the two steps after initialization outside the long mode [s]: they reach
+/// the first integrator steps, events and getters of the initialized state, which is what
+/// this target adds to the initialization. A legal but extreme parameter (a drag
+/// coefficient of 1e9, a convection scale of 1e6) makes the integrator crawl: two 60 s
+/// steps then end at the FMU's budget of 100 000 integrator steps, seconds each
+/// (fuzz/README.md).
+const SHORT: f64 = 0.01;
 /// One input in this many takes the long mode (two 60 s steps).
 const LONG_ONE_IN: u32 = 64;
 
@@ -177,7 +179,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(inp) = Input::arbitrary_take_rest(Unstructured::new(data)) else {
         return;
     };
-    // Two 1 s steps, or in the long mode (one input in LONG_ONE_IN, by the CRC-32 of its
+    // Two short steps, or in the long mode (one input in LONG_ONE_IN, by the CRC-32 of its
     // bytes, so that its mutants are mostly short) two 60 s steps.
     let h = if crc32fast::hash(data) % LONG_ONE_IN == 0 { 60.0 } else { SHORT };
     let preset = if inp.venus {
