@@ -418,8 +418,8 @@ impl Fmi2Model for Aerobot {
     }
 
     fn deserialize_state(bytes: &[u8]) -> Result<Self::State, String> {
-        let (saved, rest): (SavedAerobotState, &[u8]) =
-            postcard::take_from_bytes(bytes).map_err(|e| format!("the saved aerobot state is corrupt: {e}"))?;
+        let (saved, rest): (SavedAerobotState, &[u8]) = postcard::take_from_bytes(bytes)
+            .map_err(|e| format!("the saved aerobot state is corrupt: {e}"))?;
         // Bytes after the state are not the FMU's: a state with its simulation's tag
         // patched to None decoded with the simulation's bytes left over (fuzz/README.md).
         if !rest.is_empty() {
