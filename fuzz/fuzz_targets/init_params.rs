@@ -1,7 +1,7 @@
 //! Random parameter sets through initialization: a preset's FMU, random values set in
 //! initialization mode for every parameter but the envelope geometry (R_SP, R_ZP_top,
 //! R_ZP_bottom, cone_half_angle stay the preset's), random inputs and experiment setup,
-//! outputs read in initialization mode, fmi2ExitInitializationMode, two steps, every
+//! outputs read in initialization mode, fmi2ExitInitializationMode, every getter, two 60 s steps in one input of 256 (`STEP_ONE_IN`), every
 //! getter, terminate, free.
 //!
 //! Initialization takes the shape table from the process-wide cache when the launch lies
@@ -55,15 +55,13 @@ const TABLE: [&str; 11] = [
 /// the launch moves its air as the parameters above do).
 const START_SPAN: i16 = 600;
 
-/// The length of the two steps after initialization outside the long mode [s]: they reach
-/// the first integrator steps, events and getters of the initialized state, which is what
-/// this target adds to the initialization. A legal but extreme parameter (a drag
-/// coefficient of 1e9, a convection scale of 1e6) makes the integrator crawl: two 60 s
-/// steps then end at the FMU's budget of 100 000 integrator steps, seconds each
-/// (fuzz/README.md).
-const SHORT: f64 = 0.01;
-/// One input in this many takes the long mode (two 60 s steps).
-const LONG_ONE_IN: u32 = 64;
+/// One input in this many (by the CRC-32 of its bytes, so that the mutants of such an input
+/// step only by chance) takes two 60 s steps after the initialization; the others stop at
+/// the getters of the initialized state. A legal but extreme parameter (a drag coefficient
+/// of 1e9, a convection scale of 1e6) makes the integrator crawl, and any step of it, even
+/// 10 ms, then ends at the FMU's budget of 100 000 integrator steps, seconds each; the
+/// fuzzer keeps such inputs, and their mutants keep the parameter (fuzz/README.md).
+const STEP_ONE_IN: u32 = 256;
 
 /// The span of the preset's design range over the launch parameter `name`, if it is one.
 fn design_span(name: &str, d: &DesignRange) -> Option<[f64; 2]> {
@@ -179,9 +177,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(inp) = Input::arbitrary_take_rest(Unstructured::new(data)) else {
         return;
     };
-    // Two short steps, or in the long mode (one input in LONG_ONE_IN, by the CRC-32 of its
-    // bytes, so that its mutants are mostly short) two 60 s steps.
-    let h = if crc32fast::hash(data) % LONG_ONE_IN == 0 { 60.0 } else { SHORT };
+    let steps = if crc32fast::hash(data) % STEP_ONE_IN == 0 { 2 } else { 0 };
     let preset = if inp.venus {
         Preset::Venus
     } else {
@@ -243,8 +239,8 @@ fuzz_target!(|data: &[u8]| {
             if st <= fmi2Warning {
                 get_all(c, "after initialization");
                 let t0 = start as f64;
-                for k in 0..2 {
-                    let st = fmi2DoStep(c, t0 + h * k as f64, h, fmi2True);
+                for k in 0..steps {
+                    let st = fmi2DoStep(c, t0 + 60.0 * k as f64, 60.0, fmi2True);
                     assert!(st != fmi2Fatal, "fmi2DoStep returned fmi2Fatal");
                     if st > fmi2Warning {
                         break;
