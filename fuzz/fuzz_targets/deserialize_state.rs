@@ -1,5 +1,6 @@
 //! fmi2DeSerializeFMUstate on arbitrary bytes, then (when accepted) fmi2SetFMUstate,
-//! every getter, a fmi2DoStep from the restored time, every getter again.
+//! every getter, in some inputs a fmi2DoStep from the restored time and every getter again,
+//! and the state serialized again.
 //!
 //! The first input byte chooses how the rest becomes the serialized state:
 //! - 0: the bytes as they are (most stop at the magic or the checksum);
@@ -9,28 +10,30 @@
 //!   new byte) and the CRC recomputed, so that the model's decoder sees plausible, almost
 //!   valid states. Byte 0 bit 1 selects the Venus preset, bits 2.. the step size.
 //!
-//! The step that follows a restore is bounded. A patched state can hold a legal but extreme
-//! parameter (a heat capacity or `h_max` of 1e-8) that makes the integrator crawl; its step
-//! then ends at the FMU's budget of 100 000 integrator steps (`TooManyInternalSteps`,
-//! fmi2Discard), seconds of integration, and a corpus of such inputs ran at tens of
-//! executions per second (fuzz/README.md). So the step is at most `SHORT` and at most `REACH`
-//! times the restored `h_max`, except in the long mode: one input in `LONG_ONE_IN` (by the
-//! CRC-32 of the whole input, so that the mutants of a long-mode input are mostly short)
-//! steps the full length byte 0 chose, up to 600 s, whatever `h_max` is.
+//! The step that follows a restore is rare and bounded. A patched state can hold a legal
+//! but extreme parameter (a heat capacity or `h_max` of 1e-8) that makes the integrator
+//! crawl; any step of it, even 1 s, can end at the FMU's budget of 100 000 integrator steps
+//! (`TooManyInternalSteps`, fmi2Discard), seconds of integration, and the fuzzer keeps such
+//! states (a long run averaged 1489/s at 16 384 executions, 296/s at 572 834; fuzz/README.md). So one
+//! input in `STEP_ONE_IN` steps (by the CRC-32 of the whole input, so that the mutants of a
+//! stepping input step only by chance), at most `SHORT` and at most `REACH` times the
+//! restored `h_max`; one in `LONG_ONE_IN` steps the full length byte 0 chose, up to 600 s,
+//! whatever `h_max` is. The others stop at the getters after fmi2SetFMUstate.
 #![no_main]
 
 use aerobot_fuzz::*;
 use libfuzzer_sys::fuzz_target;
 use std::ptr::null_mut;
 
-/// The longest step after a restore outside the long mode [s]: 1 s reaches the first
-/// integrator steps, events and getters of a restored state in well under a millisecond.
+/// One input in this many steps after the restore.
+const STEP_ONE_IN: u32 = 256;
+/// One input in this many steps the full length (a multiple of `STEP_ONE_IN`).
+const LONG_ONE_IN: u32 = 4096;
+/// The longest step otherwise [s].
 const SHORT: f64 = 1.0;
-/// Most `h_max` lengths the step reaches outside the long mode (a restored `h_max` of 1e-8
-/// costs about this many integrator steps, not the FMU's budget).
+/// Most `h_max` lengths the step reaches otherwise (a restored `h_max` of 1e-8 costs about
+/// this many integrator steps, not the FMU's budget).
 const REACH: f64 = 100.0;
-/// One input in this many takes the long mode.
-const LONG_ONE_IN: u32 = 64;
 
 struct Instances {
     nevada: fmi2Component,
@@ -108,22 +111,22 @@ fuzz_target!(|data: &[u8]| {
         get_all(c, "after fmi2SetFMUstate");
         let mut t = 0.0;
         fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t);
-        let h: f64 = [1e-3, 1.0, 60.0, 600.0][(mode >> 2 & 3) as usize];
-        let h = if crc32fast::hash(data) % LONG_ONE_IN == 0 {
-            h
-        } else {
-            static H_MAX: std::sync::OnceLock<fmi2ValueReference> = std::sync::OnceLock::new();
-            let vr = *H_MAX.get_or_init(|| vr_of("h_max"));
-            let mut h_max = 0.0;
-            assert_eq!(fmi2GetReal(c, &vr, 1, &mut h_max), fmi2OK, "h_max of a restored state");
-            h.min(SHORT).min(REACH * h_max)
-        };
-        let st = fmi2DoStep(c, t, h, fmi2True);
-        assert!(
-            st != fmi2Fatal,
-            "fmi2DoStep of a restored state returned fmi2Fatal"
-        );
-        get_all(c, "after fmi2DoStep");
+        let crc = crc32fast::hash(data);
+        if crc % STEP_ONE_IN == 0 {
+            let h: f64 = [1e-3, 1.0, 60.0, 600.0][(mode >> 2 & 3) as usize];
+            let h = if crc % LONG_ONE_IN == 0 {
+                h
+            } else {
+                static H_MAX: std::sync::OnceLock<fmi2ValueReference> = std::sync::OnceLock::new();
+                let vr = *H_MAX.get_or_init(|| vr_of("h_max"));
+                let mut h_max = 0.0;
+                assert_eq!(fmi2GetReal(c, &vr, 1, &mut h_max), fmi2OK, "h_max of a restored state");
+                h.min(SHORT).min(REACH * h_max)
+            };
+            let st = fmi2DoStep(c, t, h, fmi2True);
+            assert!(st != fmi2Fatal, "fmi2DoStep of a restored state returned fmi2Fatal");
+            get_all(c, "after fmi2DoStep");
+        }
         // The restored state serializes again.
         let mut n = 0usize;
         if fmi2SerializedFMUstateSize(c, s, &mut n) == fmi2OK {
