@@ -26,9 +26,9 @@ use libfuzzer_sys::fuzz_target;
 use std::ptr::null_mut;
 
 /// One input in this many steps after the restore.
-const STEP_ONE_IN: u32 = 256;
+const STEP_ONE_IN: u32 = 16;
 /// One input in this many steps the full length (a multiple of `STEP_ONE_IN`).
-const LONG_ONE_IN: u32 = 4096;
+const LONG_ONE_IN: u32 = 256;
 /// The longest step otherwise [s].
 const SHORT: f64 = 1.0;
 /// Most `h_max` lengths the step reaches otherwise (a restored `h_max` of 1e-8 costs about
