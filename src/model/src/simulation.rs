@@ -618,6 +618,21 @@ struct Memo {
     lat: Cell<Option<(f64, f64)>>,
 }
 
+/// `f(x)`, from `cell` when it holds the value for the same bits of `x`, else computed and
+/// kept there (no cell: computed).
+fn memoized<T: Copy>(cell: Option<&Cell<Option<(f64, T)>>>, x: f64, f: impl FnOnce(f64) -> T) -> T {
+    if let Some((key, value)) = cell.and_then(Cell::get) {
+        if key.to_bits() == x.to_bits() {
+            return value;
+        }
+    }
+    let value = f(x);
+    if let Some(c) = cell {
+        c.set(Some((x, value)));
+    }
+    value
+}
+
 /// The inputs and the air at one time and place as the event functions and the flags read
 /// them: the built-in environment's sample written onto the held inputs `base`, or the held
 /// inputs and the atmosphere's air. The event functions at the end of a step, the flags at
@@ -648,30 +663,12 @@ impl Ctx<'_> {
     /// `(cos, sin)` of the sun's zenith angle `zenith`, from the memo when the last
     /// evaluation had the same sun (bit for bit what [`Irradiance::sun_trig`] gives).
     fn sun_trig(&self, zenith: f64) -> (f64, f64) {
-        if let Some((z, trig)) = self.memo.and_then(|m| m.sun.get()) {
-            if z.to_bits() == zenith.to_bits() {
-                return trig;
-            }
-        }
-        let trig = Irradiance::sun_trig(zenith);
-        if let Some(m) = self.memo {
-            m.sun.set(Some((zenith, trig)));
-        }
-        trig
+        memoized(self.memo.map(|m| &m.sun), zenith, Irradiance::sun_trig)
     }
 
     /// `cos(lat)`, from the memo when the last evaluation had the same latitude.
     fn cos_lat(&self, lat: f64) -> f64 {
-        if let Some((l, c)) = self.memo.and_then(|m| m.lat.get()) {
-            if l.to_bits() == lat.to_bits() {
-                return c;
-            }
-        }
-        let c = lat.cos();
-        if let Some(m) = self.memo {
-            m.lat.set(Some((lat, c)));
-        }
-        c
+        memoized(self.memo.map(|m| &m.lat), lat, f64::cos)
     }
 
     fn inventory(&self, y: &[f64; N], p_atm: f64) -> GasInventory {

@@ -460,12 +460,7 @@ impl<const N: usize> Dopri5<N> {
     /// `dense(t) == y`) and the PI controller memory are dropped; the proposed step `h()` is
     /// kept as the first trial step (HINIT runs only if there is none). Counters are kept.
     pub fn restart(&mut self, t: f64, y: [f64; N]) {
-        self.t = t;
-        self.y = y;
-        self.t_prev = t;
-        self.y_prev = y;
-        self.h_dense = 0.0;
-        self.fsal_valid = false;
+        self.resume(t, y);
         self.facold = FACOLD_INIT;
     }
 

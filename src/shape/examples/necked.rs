@@ -4,16 +4,7 @@ use aerobot_shape::*;
 fn main() {
     let venus = std::env::args().any(|a| a == "venus");
     let (d, load) = if venus {
-        let d = ShapeDesign {
-            r_sp: 3.125,
-            r_zp_top: 6.25,
-            r_zp_bottom: 3.125,
-            m_payload: 100.0,
-            m_fittings: 74.0,
-            areal_density_zp: 0.15,
-            areal_density_sp: 0.55,
-            ..ShapeDesign::nevada()
-        };
+        let d = ShapeDesign::venus_reference();
         (d, ShapeLoad { v_total: 1.0, rho_atm: 0.9, rho_zp_gas: 0.08, m_sp_gas: 10.0, g: 8.87 })
     } else {
         (

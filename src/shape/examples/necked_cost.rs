@@ -8,16 +8,7 @@ fn main() {
     let (d, rho, m, nx) = if nevada {
         (ShapeDesign::nevada(), [0.580f64, 2.006], [33.6, 50.9], 11)
     } else {
-        let d = ShapeDesign {
-            r_sp: 3.125,
-            r_zp_top: 6.25,
-            r_zp_bottom: 3.125,
-            m_payload: 100.0,
-            m_fittings: 74.0,
-            areal_density_zp: 0.15,
-            areal_density_sp: 0.55,
-            ..ShapeDesign::nevada()
-        };
+        let d = ShapeDesign::venus_reference();
         (d, [0.265, 2.348], [204.1, 299.9], 16)
     };
     let bvp = Bvp::new(&d, BVP_STEPS).unwrap();

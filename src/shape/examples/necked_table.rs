@@ -4,16 +4,7 @@ use aerobot_shape::*;
 fn main() {
     let venus = std::env::args().any(|a| a == "venus");
     let (d, r, grid) = if venus {
-        let d = ShapeDesign {
-            r_sp: 3.125,
-            r_zp_top: 6.25,
-            r_zp_bottom: 3.125,
-            m_payload: 100.0,
-            m_fittings: 74.0,
-            areal_density_zp: 0.15,
-            areal_density_sp: 0.55,
-            ..ShapeDesign::nevada()
-        };
+        let d = ShapeDesign::venus_reference();
         let r = ShapeRange::for_flight(&d, [0.32, 1.34], [0.085, 0.1], [3.0, 20.0], None);
         (d, r, [5, 2, 17])
     } else {

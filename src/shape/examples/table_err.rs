@@ -58,16 +58,7 @@ fn main() {
     let (d, range, rho_atm, ratio, msp) = if venus {
         // presets/venus.toml: 52-62 km, rho_atm 1.28-0.34 kg/m3, helium/CO2 density ratio
         // 0.092, SP helium 4.6-15.7 kg (docs/venus-sizing.md section 6), with margins
-        let d = ShapeDesign {
-            r_sp: 3.125,
-            r_zp_top: 6.25,
-            r_zp_bottom: 3.125,
-            m_payload: 100.0,
-            m_fittings: 74.0,
-            areal_density_zp: 0.15,
-            areal_density_sp: 0.55,
-            ..ShapeDesign::nevada()
-        };
+        let d = ShapeDesign::venus_reference();
         let r = ShapeRange::for_flight(&d, [0.32, 1.34], [0.085, 0.1], [3.0, 20.0], None);
         (d, r, [0.32, 1.34], [0.085, 0.1], [3.0, 20.0])
     } else {

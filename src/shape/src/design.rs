@@ -41,6 +41,23 @@ impl ShapeDesign {
         }
     }
 
+    /// The Venus design the shape crate's own tests and examples measure against (and
+    /// docs/model-shape.md quotes): the first Venus preset's envelope and films, payload
+    /// 100 kg, fittings 74 kg, SP film 0.55 kg/m2. The FMU's design point is
+    /// presets/venus.toml (heavier SP film, lighter fittings).
+    pub fn venus_reference() -> Self {
+        Self {
+            r_sp: 3.125,
+            r_zp_top: 6.25,
+            r_zp_bottom: 3.125,
+            m_payload: 100.0,
+            m_fittings: 74.0,
+            areal_density_zp: 0.15,
+            areal_density_sp: 0.55,
+            ..Self::nevada()
+        }
+    }
+
     /// Checks every field; returns the inflated geometry.
     pub fn validate(&self) -> Result<InflatedGeometry, ShapeError> {
         check_pos("r_sp", self.r_sp)?;

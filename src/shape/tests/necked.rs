@@ -167,19 +167,6 @@ fn solve_small(mut j: [[f64; 3]; 3], mut f: [f64; 3], n: usize) -> [f64; 3] {
     out
 }
 
-fn venus_design() -> ShapeDesign {
-    ShapeDesign {
-        r_sp: 3.125,
-        r_zp_top: 6.25,
-        r_zp_bottom: 3.125,
-        m_payload: 100.0,
-        m_fittings: 74.0,
-        areal_density_zp: 0.15,
-        areal_density_sp: 0.55,
-        ..ShapeDesign::nevada()
-    }
-}
-
 fn check(d: &ShapeDesign, load: ShapeLoad) {
     let bvp = Bvp::new(d, BVP_STEPS).unwrap();
     let g = LoadGroups::new(d, &load).unwrap();
@@ -243,7 +230,7 @@ fn necked_nevada_agrees_with_an_independent_solution() {
 #[test]
 fn necked_venus_agrees_with_an_independent_solution() {
     check(
-        &venus_design(),
+        &ShapeDesign::venus_reference(),
         ShapeLoad { v_total: 1.0, rho_atm: 0.9, rho_zp_gas: 0.08, m_sp_gas: 10.0, g: 8.87 },
     );
 }
