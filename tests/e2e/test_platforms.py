@@ -23,6 +23,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from fmpy import simulate_fmu
 from elftools.elf.elffile import ELFFile
 from elftools.elf.gnuversions import GNUVerNeedSection
 
@@ -187,7 +188,21 @@ def test_wine_dll_flies_and_restores_its_state(flights):
     assert max(v for _, v in z) > 1600.0
 
 
-def test_wine_dll_matches_the_linux_library(flights):
+def launch_sensitivity(nevada) -> float:
+    """How far the Linux library's own default flight moves when the launch altitude moves by
+    1e-9 m: the size to which this flight amplifies a last-bit difference [m]."""
+    z0 = float(nevada.variables["z0"].start)
+
+    def fly(start_values):
+        r = simulate_fmu(str(nevada.path), stop_time=7200, output_interval=1, step_size=1,
+                         start_values=start_values, output=["z"])
+        return r["z"]
+
+    a, b = fly({}), fly({"z0": z0 + 1e-9})
+    return float(max(abs(x - y) for x, y in zip(a, b)))
+
+
+def test_wine_dll_matches_the_linux_library(flights, nevada):
     (zl, restored_linux), (zw, _) = flights
     assert restored_linux == ["restored getFMUstate identical", "restored deserialized identical"]
     assert [t for t, _ in zl] == [t for t, _ in zw]
@@ -195,6 +210,9 @@ def test_wine_dll_matches_the_linux_library(flights):
     # The two C runtimes' libm (glibc, mingw-w64/msvcrt) may round exp/pow/sin differently
     # in the last bit. With inputs held the two hours differed by 1.3e-10 m; with the
     # built-in environment (sun position and fluxes through sin/cos/exp/pow at every
-    # right-hand side) by 1.3e-4 m, i.e. 5e-8 of the climb (docs/platforms.md). 1 mm allows
-    # that and still catches a real divergence (a wrong branch or event: metres).
-    assert diff < 1e-3, f"max |z_win64 - z_linux64| = {diff} m"
+    # right-hand side) the flight amplifies such bits as its climb speeds up after 1.5 h:
+    # 4.1e-3 m after two hours, as much as a 1e-9 m change of the launch altitude moves the
+    # Linux flight itself (4.2e-3 m; docs/platforms.md). Three times that sensitivity (and at
+    # least 1 mm) still catches a real divergence (a wrong branch or event: metres).
+    bound = max(1e-3, 3.0 * launch_sensitivity(nevada))
+    assert diff < bound, f"max |z_win64 - z_linux64| = {diff} m, bound {bound} m"

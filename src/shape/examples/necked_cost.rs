@@ -1,12 +1,12 @@
 // Cost of the necked section of a table: the zero-column fold search and the family with the
-// table's path step, over a Venus preset design-range-like load grid (16 x 4 columns).
+// table's path step, over the design-range-like load grids (Venus 16 x 4 columns, Nevada 10 x 4).
 // `cargo run --release -p aerobot-shape --example necked_cost [nevada]`
 use aerobot_shape::*;
 use std::time::Instant;
 fn main() {
     let nevada = std::env::args().any(|a| a == "nevada");
     let (d, rho, m, nx) = if nevada {
-        (ShapeDesign::nevada(), [0.580f64, 2.006], [33.6, 50.9], 11)
+        (ShapeDesign::nevada(), [0.580f64, 2.006], [33.6, 50.9], 10)
     } else {
         let d = ShapeDesign::venus_reference();
         (d, [0.265, 2.348], [204.1, 299.9], 16)

@@ -25,8 +25,15 @@ use crate::inflated::{InflatedGeometry, MeridianPoint};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-pub(crate) const NY: usize = 7;
+/// State along a free section: [sin theta, qn, r, z, volume, film area, silhouette, cos theta].
+/// The unit tangent (sin theta, cos theta) is carried instead of theta, so that the
+/// right-hand side needs no trigonometry: `sin_cos` was 60 % of a table build
+/// (docs/performance.md, "Changed geometry"). Each RK4 step puts the tangent back on the
+/// unit circle; sin theta keeps theta's sign in (-pi, pi), which the widest-radius search
+/// uses.
+pub(crate) const NY: usize = 8;
 pub(crate) type Y = [f64; NY];
+const COS: usize = 7;
 
 /// The appendix's base buoyancy force F_buoy(s0) [N], with z_p the height of the
 /// zero-pressure level above the bottom apex (P_diff,0 = g rho_diff (z_p - R_SP)).
@@ -40,11 +47,29 @@ fn fb_groups(beta: f64, z_p: f64, r: f64) -> f64 {
     PI * sb * sb * (z_p - r) * r * r + 2.0 * PI / 3.0 * (1.0 - cb * cb * cb) * r * r * r
 }
 
+/// The state at a free section's start with angle theta (from the upward vertical).
+pub(crate) fn state_at(theta: f64, q: f64, r: f64, z: f64) -> Y {
+    let (st, ct) = theta.sin_cos();
+    [st, q, r, z, 0.0, 0.0, 0.0, ct]
+}
+
+/// theta of a state [rad].
+pub(crate) fn theta(y: &Y) -> f64 {
+    y[0].atan2(y[COS])
+}
+
+/// Meridional curvature dtheta/ds of the free section (Eq. 6) [1/m].
 #[inline(always)]
-pub(crate) fn rhs(y: &Y, lam: f64, zp: f64) -> Y {
-    let (st, ct) = y[0].sin_cos();
-    let (q, r, z) = (y[1], y[2], y[3]);
-    [-q * r * (lam * st + z - zp), -q * q * lam * r * ct, st, ct, PI * r * r * ct, 2.0 * PI * r, 2.0 * r * ct]
+pub(crate) fn curvature(y: &Y, lam: f64, zp: f64) -> f64 {
+    -y[1] * y[2] * (lam * y[0] + y[3] - zp)
+}
+
+#[inline(always)]
+fn rhs(y: &Y, lam: f64, zp: f64) -> Y {
+    let (st, ct) = (y[0], y[COS]);
+    let (q, r) = (y[1], y[2]);
+    let k = curvature(y, lam, zp);
+    [ct * k, -q * q * lam * r * ct, st, ct, PI * r * r * ct, 2.0 * PI * r, 2.0 * r * ct, -st * k]
 }
 
 #[inline(always)]
@@ -67,6 +92,9 @@ pub(crate) fn rk4(y: &Y, h: f64, lam: f64, zp: f64) -> Y {
     for i in 0..NY {
         o[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
+    let n = (o[0] * o[0] + o[COS] * o[COS]).sqrt();
+    o[0] /= n;
+    o[COS] /= n;
     o
 }
 
@@ -200,7 +228,8 @@ impl Bvp {
         if !ft.is_finite() || ft <= 0.0 {
             return Err(ShapeError::SlackBase { f_tension: ft, beta, z_p: zp });
         }
-        let y = [FRAC_PI_2 - beta, 2.0 * PI * sb / ft, r * sb, z0, 0.0, 0.0, 0.0];
+        // theta = pi/2 - beta: sin theta = cos beta, cos theta = sin beta
+        let y = [cb, 2.0 * PI * sb / ft, r * sb, z0, 0.0, 0.0, 0.0, sb];
         Ok((r * beta, y, ft))
     }
 
@@ -268,7 +297,7 @@ impl Bvp {
             Some(v) => (self.volume_of(x, &shot) - v) / (l * l * l),
             None => 0.0,
         };
-        Ok([shot.end[0] - p.theta, (shot.end[2] - p.r) / l, f3])
+        Ok([theta(&shot.end) - p.theta, (shot.end[2] - p.r) / l, f3])
     }
 
     /// Solves the end conditions (Eq. 7 start, Eq. 7b end) for (beta, z_p) at a given s_l.
@@ -492,12 +521,12 @@ impl Bvp {
             output: out,
             unknowns: x,
             volume,
-            theta_err: shot.end[0] - p.theta,
+            theta_err: theta(&shot.end) - p.theta,
             r_err: shot.end[2] - p.r,
             f_tension: shot.ft,
             sp_clearance: tr.clearance,
             overshoot: tr.overshoot,
-            end_curvature: rhs(&shot.end, g.lambda, x.z_p)[0],
+            end_curvature: curvature(&shot.end, g.lambda, x.z_p),
         })
     }
 
@@ -526,7 +555,7 @@ impl Bvp {
         let every = (self.steps / n).max(1);
         for i in 0..self.steps {
             if i % every == 0 {
-                pts.push(MeridianPoint { s: s0 + i as f64 * h, r: y[2], z: y[3], theta: y[0] });
+                pts.push(MeridianPoint { s: s0 + i as f64 * h, r: y[2], z: y[3], theta: theta(&y) });
             }
             y = rk4(&y, h, g.lambda, x.z_p);
         }

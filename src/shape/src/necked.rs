@@ -18,7 +18,7 @@
 //! Ft = mu - V_SP + lambda A_fab(s_b), with A_fab the fabricated film area below s_b (the
 //! gathered film keeps its material), and at the axis qn = 2 pi cos(theta_b) / Ft.
 
-use crate::bvp::{land_on_max, newton, rhs, rk4, Bvp, Jacobian, Y};
+use crate::bvp::{curvature, land_on_max, newton, rk4, state_at, theta, Bvp, Jacobian, Y};
 use crate::design::{LoadGroups, ShapeOutput, NODES};
 use crate::error::ShapeError;
 use serde::{Deserialize, Serialize};
@@ -95,7 +95,7 @@ impl Bvp {
         if !ft.is_finite() || ft <= 0.0 {
             return Err(ShapeError::SlackBase { f_tension: ft, beta: PI, z_p: x.z_p });
         }
-        let mut y: Y = [x.theta_b, 2.0 * PI * x.theta_b.cos() / ft, 0.0, 2.0 * r + c, 0.0, 0.0, 0.0];
+        let mut y: Y = state_at(x.theta_b, 2.0 * PI * x.theta_b.cos() / ft, 0.0, 2.0 * r + c);
         let n = self.steps;
         let h = (x.s_l - x.s_b) / n as f64;
         let (mut r_max, mut s_max, mut a_at_max) = (0.0, x.s_b, 0.0);
@@ -135,9 +135,9 @@ impl Bvp {
         let shot = self.neck_shot(g, x, false)?;
         let p = self.geom.point(x.s_l);
         let l = self.geom.r_top();
-        let curv = rhs(&shot.end, g.lambda, x.z_p)[0] - self.geom.curvature(x.s_l);
+        let curv = curvature(&shot.end, g.lambda, x.z_p) - self.geom.curvature(x.s_l);
         let fv = v.map_or(0.0, |v| (self.neck_volume(&x, &shot) - v) / (l * l * l));
-        Ok([shot.end[0] - p.theta, (shot.end[2] - p.r) / l, curv * l, fv])
+        Ok([theta(&shot.end) - p.theta, (shot.end[2] - p.r) / l, curv * l, fv])
     }
 
     /// Solves the end conditions for (theta_b, z_p) at fixed (s_b, s_l).
@@ -261,9 +261,9 @@ impl Bvp {
             unknowns: x,
             volume,
             column: c,
-            theta_err: shot.end[0] - p.theta,
+            theta_err: theta(&shot.end) - p.theta,
             r_err: shot.end[2] - p.r,
-            curvature_err: rhs(&shot.end, g.lambda, x.z_p)[0] - gm.curvature(x.s_l),
+            curvature_err: curvature(&shot.end, g.lambda, x.z_p) - gm.curvature(x.s_l),
             f_tension: shot.ft,
             overshoot: shot.overshoot,
             sp_clearance: shot.clearance,
@@ -301,6 +301,7 @@ impl Bvp {
         let mut up = vec![fold];
         let mut jac = None;
         let mut step = ds;
+        let mut failed = false;
         while let Some(v_top) = v_top {
             if !(up.last().is_some_and(|s| s.volume < v_top) && step > ds / 4.0) {
                 break;
@@ -323,15 +324,16 @@ impl Bvp {
             match self.neck_at_warm(g, guess, &mut jac) {
                 Ok(s) if self.neck_physical(&s) && s.volume > up[n - 1].volume && s_l > sw => {
                     up.push(s);
-                    step = (2.0 * step).min(4.0 * ds);
+                    step = grown(step, &mut failed, ds);
                 }
-                _ => step *= 0.5,
+                _ => (step, failed) = (0.5 * step, true),
             }
         }
         // phase B: the column grows with the edge condition, until v_bottom
         let mut down = vec![fold];
         let mut jac = None;
         let mut step = ds;
+        let mut failed = false;
         while down.last().is_some_and(|s| s.volume > v_bottom) && step > ds / 4.0 {
             let n = down.len();
             let b = down[n - 1].unknowns;
@@ -351,9 +353,9 @@ impl Bvp {
             match self.neck_at_column_warm(g, guess, &mut jac) {
                 Ok(s) if self.neck_physical(&s) && s.volume < down[n - 1].volume => {
                     down.push(s);
-                    step = (2.0 * step).min(4.0 * ds);
+                    step = grown(step, &mut failed, ds);
                 }
-                _ => step *= 0.5,
+                _ => (step, failed) = (0.5 * step, true),
             }
         }
         up.reverse();
@@ -457,5 +459,16 @@ impl Bvp {
     fn neck_physical(&self, s: &NeckSolution) -> bool {
         let tol = 1e-8 * self.geom.r_top();
         s.overshoot <= tol && s.sp_clearance >= -tol && s.f_tension > 0.0
+    }
+}
+
+/// A march's next step after a success: doubled up to 4 ds, except right after a failure,
+/// when the step that succeeded is kept once (a failed solve costs several successful ones:
+/// doubling straight back into the step that failed repeated the failure).
+fn grown(step: f64, failed: &mut bool, ds: f64) -> f64 {
+    if std::mem::take(failed) {
+        step
+    } else {
+        (2.0 * step).min(4.0 * ds)
     }
 }

@@ -15,8 +15,9 @@ use sha2::{Digest, Sha256};
 use std::sync::{Arc, Mutex};
 
 /// Version of the serialized table layout and of the solver that fills it: a table of
-/// another version is rejected (rebuilt), never reinterpreted.
-pub const TABLE_FORMAT_VERSION: u32 = 2;
+/// another version is rejected (rebuilt), never reinterpreted. 2: the necked section; 3: the
+/// shooting carries the unit tangent instead of theta (the same layout, other values).
+pub const TABLE_FORMAT_VERSION: u32 = 3;
 
 /// Leading bytes of a serialized table.
 const MAGIC: &[u8; 8] = b"AEROSHP\0";

@@ -32,11 +32,11 @@ const I_A4: usize = 6;
 const I_SW: usize = 7;
 const I_H: usize = 8;
 
-/// RK4 steps over the free section in every solve. Against 1600 steps, 50 steps err by at
-/// most 1.1e-5 m2 in A_top, 6.3e-5 m2 in A_side, 2.4e-4 m2 in a node area and 1.1e-6 rad in
-/// beta over the Nevada and Venus preset load corners (docs/model-shape.md, "Method"): 40
-/// times below the table's interpolation error at its best; 64 steps keep a margin (the
-/// error goes like the step to the fourth power) at a third of the former 200 steps' cost.
+/// RK4 steps over the free section in every solve. Against 1600 steps, 64 steps err by at
+/// most 7.5e-5 m2 in A_top, 2.2e-5 m2 in A_side, 1.0e-4 m2 in a node area and 8.0e-7 rad in
+/// beta over the Nevada and Venus load corners (docs/model-shape.md, "Method"): 50 times
+/// below the table's interpolation error at its best, at a third of the former 200 steps'
+/// cost (the error goes like the step to the fourth power).
 pub const BVP_STEPS: usize = 64;
 
 /// The load and fill range the table must cover (make it generous: evaluation outside it
