@@ -426,17 +426,21 @@ impl ShapeModel {
                 let v = fill_volume(tau, v_lo, v_ref, v_max);
                 if let Some((ps, vs, pc, vc)) = bridge {
                     if v > vs && v < vc {
-                        let f = (v - vs) / (vc - vs);
-                        let mut o = [0.0; NV];
-                        for k in 0..NV {
-                            o[k] = ps[k] + f * (pc[k] - ps[k]);
-                        }
+                        col.bridged += 1;
+                        col.data.push(lerp_packed(&ps, &pc, (v - vs) / (vc - vs)));
+                        continue;
+                    }
+                }
+                let sol = match bvp.solve_on_path_warm(*g, v, p, &mut jac) {
+                    Ok(sol) => sol,
+                    Err(e) => {
+                        jac = None;
+                        let o = path_bridge(&bvp, *g, p, v).ok_or_else(|| at_column(e, *g, v))?;
                         col.bridged += 1;
                         col.data.push(o);
                         continue;
                     }
-                }
-                let sol = bvp.solve_on_path_warm(*g, v, p, &mut jac).map_err(|e| at_column(e, *g, v))?;
+                };
                 col.nodes += 1;
                 col.max_res = col.max_res.max(sol.theta_err.abs()).max(sol.r_err.abs());
                 col.data.push(pack(&sol.output));
@@ -1006,6 +1010,25 @@ fn par_map<T: Send>(
         }
     });
     out.into_iter().map(|r| r.expect("every column computed")).collect()
+}
+
+/// A node whose solve fails although the column's path has shapes on both sides of it (at
+/// the shooting's conditioning limit, light loads at high density: a solve between two
+/// accepted path points can stall above the end-residual tolerance): the linear bridge in V
+/// between the bracketing path points' shapes, each an exact solution (docs/model-shape.md,
+/// "Conditioning limit"). None when no two neighbouring path points bracket `v`.
+fn path_bridge(bvp: &Bvp, g: LoadGroups, p: &PathResult, v: f64) -> Option<[f64; NV]> {
+    let full = bvp.full_solution();
+    let pts: Vec<_> = std::iter::once((full.unknowns, full.volume)).chain(p.points.iter().copied()).collect();
+    let i = pts.windows(2).position(|w| w[0].1 >= v && w[1].1 <= v && w[0].1 > w[1].1)?;
+    let at = |k: usize| if k == 0 { Some(full) } else { bvp.solve_at_sl(g, pts[k].0).ok() };
+    let (a, b) = (at(i)?, at(i + 1)?);
+    Some(lerp_packed(&pack(&b.output), &pack(&a.output), (v - b.volume) / (a.volume - b.volume)))
+}
+
+/// a + f (b - a), value by value.
+fn lerp_packed(a: &[f64; NV], b: &[f64; NV], f: f64) -> [f64; NV] {
+    std::array::from_fn(|k| a[k] + f * (b[k] - a[k]))
 }
 
 /// Adds the table column (lambda, mu) and fill to a solver failure.

@@ -101,3 +101,30 @@ fn widest_simulation_span_builds_for_venus() {
     // (the shooting's conditioning limit), not at a fold; the floor is still above V_SP
     assert!(m.v_min_all() > d.v_sp() && m.v_min_all() < m.v_max());
 }
+
+/// Before table nodes at the conditioning limit were bridged between their path points this
+/// failed (found with the unit-tangent shooting, docs/model-shape.md "Conditioning limit"):
+/// "shape BVP (beta, z_p) at fixed s_l did not converge: stalled at ... residual 1.29e-5
+/// (table node V = 884.75 m3, lambda = 0.0735 m, mu = 125.4 m3)", the own range of the
+/// Venus preset started neutral at 52 km with the design range's heaviest payload and
+/// fittings.
+#[test]
+fn a_node_at_the_conditioning_limit_is_bridged_between_its_path_points() {
+    let d = ShapeDesign {
+        r_sp: 3.125,
+        r_zp_top: 6.25,
+        r_zp_bottom: 3.125,
+        m_payload: 110.0,
+        m_fittings: 41.58,
+        areal_density_zp: 0.15,
+        areal_density_sp: 0.93,
+        ..ShapeDesign::nevada()
+    };
+    let r = ShapeRange {
+        rho_diff: [0.28543984500052816, 2.3481157894488094],
+        m_net: [232.53424855079857, 302.70381020272026],
+        v_min: None,
+    };
+    let m = ShapeModel::new(&d, &r).unwrap();
+    check_built(&m);
+}
