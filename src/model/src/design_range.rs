@@ -77,10 +77,21 @@ impl DesignRange {
     }
 }
 
+/// Margins added to the union of the corner runs' ranges: the corners start with the gas at
+/// the air's temperature, a run in thermal equilibrium (the default) holds another helium
+/// mass for the same free lift, and its range reaches up to 1.5 % lower in rho_diff and 6.7 %
+/// of the M_net span higher at the span ends (and never beyond the other ends; test
+/// `runs_at_the_design_range_corners_share_its_table`, docs/model-shape.md "Design range").
+/// The margins are about twice that, on those ends only: a wider M_net span makes the
+/// table's 4 M_net columns coarser.
+const RHO_DIFF_MARGIN_LOW: f64 = 0.03;
+const M_NET_MARGIN_HIGH: f64 = 0.1;
+
 /// The shape range of `p`'s design over the design range of its planet: the union of the
 /// corner runs' ranges (a corner that cannot be initialized, e.g. more free lift than the
-/// full envelope gives at the top of the band, is left out). None with the external
-/// atmosphere (known only at the run's own z0) or when no corner can start.
+/// full envelope gives at the top of the band, is left out), widened by the margins above.
+/// None with the external atmosphere (known only at the run's own z0) or when no corner can
+/// start.
 pub fn shape_range(p: &Params, atmosphere: &Atmosphere) -> Option<ShapeRange> {
     if p.external_atmosphere {
         return None;
@@ -88,8 +99,9 @@ pub fn shape_range(p: &Params, atmosphere: &Atmosphere) -> Option<ShapeRange> {
     let mut out: Option<ShapeRange> = None;
     for c in DesignRange::of(p.planet).corners(p) {
         // the corners at the air's temperature: the design range is the same whichever
-        // launch state a run asks for (a run whose equilibrium launch needs more is checked
-        // against it by Simulation::new and builds its own table)
+        // launch state a run asks for (the margins below cover the equilibrium launches; a
+        // run that still needs more is checked against it by Simulation::new and builds its
+        // own table)
         let c = Params { thermal_init: ThermalInit::Air, ..c };
         let Ok(s) = start(&c, atmosphere) else { continue };
         let r = s.range;
@@ -102,5 +114,9 @@ pub fn shape_range(p: &Params, atmosphere: &Atmosphere) -> Option<ShapeRange> {
             },
         });
     }
-    out
+    out.map(|r| ShapeRange {
+        rho_diff: [r.rho_diff[0] * (1.0 - RHO_DIFF_MARGIN_LOW), r.rho_diff[1]],
+        m_net: [r.m_net[0], r.m_net[1] + M_NET_MARGIN_HIGH * (r.m_net[1] - r.m_net[0])],
+        ..r
+    })
 }

@@ -47,6 +47,45 @@ fn runs_inside_the_design_range_share_one_table() {
     }
 }
 
+/// The span ends combined, at the bottom, the middle and the top of the launch altitudes,
+/// each run with its own thermal initialization (the corners that build the range start at
+/// the air's temperature: the margin covers the difference, docs/model-shape.md "Design
+/// range").
+#[test]
+fn runs_at_the_design_range_corners_share_its_table() {
+    for name in ["nevada", "venus"] {
+        let (p, i) = preset(name);
+        let (_, range) = shape_table_for(&p, &i).unwrap();
+        let d = DesignRange::of(p.planet);
+        let mut runs = 0;
+        for z0 in [d.z0[0], 0.5 * (d.z0[0] + d.z0[1]), d.z0[1]] {
+            for m_payload in d.m_payload {
+                for m_fittings in d.m_fittings {
+                    for free_lift0 in d.free_lift0 {
+                        for dp_sp0 in d.dp_sp0 {
+                            let q = Params {
+                                z0,
+                                z_ground: p.z_ground.min(z0),
+                                m_payload,
+                                m_fittings,
+                                free_lift0,
+                                dp_sp0,
+                                ..p.clone()
+                            };
+                            // a corner the envelope cannot hold (a full ZP) is not a run
+                            let Ok((_, r)) = shape_table_for(&q, &i) else { continue };
+                            runs += 1;
+                            assert_eq!(r, range, "{name}: z0 {z0}, payload {m_payload}, fittings {m_fittings}, free lift {free_lift0}, dP_SP0 {dp_sp0}");
+                        }
+                    }
+                }
+            }
+        }
+        println!("{name}: {runs} corner runs on the design range");
+        assert!(runs >= 32, "{name}: only {runs} of 96 corner runs initialize");
+    }
+}
+
 #[test]
 fn a_run_outside_the_design_range_gets_its_own_range() {
     let (p, i) = preset("nevada");

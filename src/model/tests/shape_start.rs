@@ -7,6 +7,7 @@
 use std::sync::Arc;
 
 use aerobot_environment::{Environment, Params as EnvParams};
+use aerobot_model::shape::ShapeLoad;
 use aerobot_model::simulation::Simulation;
 use aerobot_model::{EnvironmentSource, Inputs, Params};
 
@@ -79,6 +80,73 @@ fn nevada_starts_every_250_m_from_launch_until_the_zp_is_full() {
     }
     println!("Nevada started at {started} altitudes, 250 m apart, from {} m", p.z_ground);
     assert!(started >= 4, "started at {started} altitudes only");
+}
+
+/// The necked low-fill regime inside the Venus design range uses the families of its own
+/// load columns: from a neutral start at every km of 52-62 km (payload and fittings at their
+/// design-range ends), pumping ZP helium into the SP until its gauge reaches `dP_SP_max`
+/// (at the start's temperatures and altitude: the lowest fill the pump reaches there) meets
+/// no load that interpolates a borrowed family (docs/model-shape.md, "In the table": the
+/// borrowing columns lie below ~49.6 km). The pump reaches below the necked family's lowest
+/// fill by less than 1 % of V_max (measured 0.78 %, at 52 km with the lightest loads, whose
+/// lowest necked fill is the zero-column fold), where the lowest shape is held and flagged.
+#[test]
+fn venus_design_range_necked_states_have_their_own_families() {
+    const R_HE: f64 = 2077.1; // J/(kg K)
+    let (p, i) = preset("venus");
+    let mut necked = 0;
+    let mut lowest = f64::INFINITY;
+    let mut worst_below = f64::NEG_INFINITY;
+    for km in 52..=62 {
+        for (payload, fittings) in [(0.9, 0.9), (1.1, 1.1), (0.9, 1.1), (1.1, 0.9), (1.0, 1.0)] {
+            let q = Params {
+                z0: 1e3 * km as f64,
+                free_lift0: 0.0,
+                m_payload: payload * p.m_payload,
+                m_fittings: fittings * p.m_fittings,
+                ..p.clone()
+            };
+            let sim = simulation(&q, &i).unwrap_or_else(|e| panic!("{km} km: {e}"));
+            let (o, shape) = (sim.outputs(), sim.shape());
+            let v_sp = 4.0 / 3.0 * std::f64::consts::PI * q.r_sp.powi(3);
+            let rho_zp = o.m_zp / o.v_zp;
+            // helium the SP takes up to its rating
+            let dm = (q.dp_sp_max - o.dp_sp).max(0.0) * v_sp / (R_HE * o.t_sp);
+            for k in 0..=40 {
+                let f = k as f64 / 40.0;
+                let load = ShapeLoad {
+                    v_total: o.v_total - f * dm / rho_zp,
+                    rho_atm: o.rho_atm,
+                    rho_zp_gas: rho_zp,
+                    m_sp_gas: o.m_sp + f * dm,
+                    g: 8.87, // Venus; g cancels out of the shape (checked only)
+                };
+                lowest = lowest.min(load.v_total / shape.v_max());
+                let out = shape.eval(&load).unwrap_or_else(|e| panic!("{km} km, {load:?}: {e}"));
+                if !out.necked {
+                    continue;
+                }
+                necked += 1;
+                let [bottom, _] =
+                    shape.necked_range(&load).expect("a load in range").expect("a necked section");
+                let below = (bottom - load.v_total) / shape.v_max();
+                worst_below = worst_below.max(below);
+                // inside the family's range: its own columns' shapes, unflagged
+                assert!(
+                    below > 0.0 || !out.below_bvp,
+                    "{km} km, payload x{payload}, fittings x{fittings}, {load:?}: a borrowed family"
+                );
+                // below it the lowest shape is held (flagged): the light loads' lowest necked
+                // fill is their zero-column fold
+                assert!(below < 0.01, "{km} km, {load:?}: {below} V_max below the necked family");
+            }
+        }
+    }
+    println!(
+        "{necked} necked states, none on a borrowed family; lowest fill {lowest:.3} V_max, at most \
+         {worst_below:.1e} V_max below the necked family"
+    );
+    assert!(necked > 100, "only {necked} necked states were met");
 }
 
 /// Timing of `Simulation::new` (nearly all of it the shape table): median of 5 builds with
