@@ -935,8 +935,10 @@ pub struct PathResult {
     pub gap: Option<[(ShapeUnknowns, f64); 2]>,
 }
 
+/// Largest residual component; infinite when one is not finite (f64::max would drop a NaN
+/// and read a failed shot as converged: found with a NaN volume accepted at a slack base).
 fn norm<const N: usize>(f: &[f64; 3]) -> f64 {
-    f[..N].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    f[..N].iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::INFINITY })
 }
 
 /// Step halvings of Newton's line search: a step cut to 1/1024 that still does not lower

@@ -39,6 +39,15 @@ const I_H: usize = 8;
 /// cost (the error goes like the step to the fourth power).
 pub const BVP_STEPS: usize = 64;
 
+/// RK4 steps of the shots along each load column's path (the continuation from full
+/// inflation to the family's end). The path's shapes only seed the node solves, which are
+/// made on [`BVP_STEPS`], and locate the family's end and branches, which the fold estimate,
+/// the gap ends and the nodes refine on [`BVP_STEPS`]; at 32 steps its shapes err by about 16
+/// times the 64-step error (docs/model-shape.md, "Method"), and the path costs half (a
+/// quarter of the Venus table build; the table's errors against direct solves are
+/// unchanged, docs/performance.md "Changed geometry").
+const PATH_STEPS: usize = BVP_STEPS / 2;
+
 /// The load and fill range the table must cover (make it generous: evaluation outside it
 /// is an error, not an extrapolation).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -313,6 +322,7 @@ impl ShapeModel {
     /// Builds the table with `grid` = [n_rho_diff, n_m_net, n_fill] nodes.
     pub fn with_grid(design: &ShapeDesign, range: &ShapeRange, grid: [usize; 3]) -> Result<Self, ShapeError> {
         let bvp = Bvp::new(design, BVP_STEPS)?;
+        let coarse = Bvp::new(design, PATH_STEPS)?;
         for (name, r) in [("ShapeRange::rho_diff", range.rho_diff), ("ShapeRange::m_net", range.m_net)] {
             check_pos(name, r[0])?;
             check_pos(name, r[1])?;
@@ -344,7 +354,7 @@ impl ShapeModel {
         let ncol = ax.n * ay.n;
         let paths: Vec<(LoadGroups, PathResult)> = par_map(ncol, |c| {
             let g = groups(design, ax.node(c / ay.n).exp(), ay.node(c % ay.n));
-            Ok((g, bvp.path(g, v_stop, dl)?))
+            Ok((g, ended_on(&bvp, g, coarse.path(g, v_stop, dl)?)))
         })?;
         let mut v_fold_max = f64::NEG_INFINITY;
         for (c, (_, p)) in paths.iter().enumerate() {
@@ -909,6 +919,35 @@ fn floor_envelope(floor: &[f64], ny: usize, slope: f64) -> Vec<f64> {
             })
         })
         .collect()
+}
+
+/// A column's path from the coarse shooting ([`PATH_STEPS`]) with its end on the table's
+/// ([`BVP_STEPS`]): near the family's end (its fold, the conditioning limit or a slack base)
+/// the coarse path can reach a little beyond the table's shooting (found: Nevada at sea
+/// level without payload or fittings, where a node below the fine family's end failed). Its
+/// last points, three of them (the fold estimate fits them), are re-solved on the table's
+/// shooting and take its unknowns and volumes; a last point that fails there, or stretches
+/// its film, is dropped.
+fn ended_on(bvp: &Bvp, g: LoadGroups, mut p: PathResult) -> PathResult {
+    let tol = 1e-9 * bvp.geometry().r_top();
+    let mut kept = 0;
+    while kept < 3 && kept < p.points.len() {
+        let i = p.points.len() - 1 - kept;
+        match bvp.solve_at_sl(g, p.points[i].0) {
+            Ok(s) if s.overshoot <= tol => {
+                p.points[i] = (s.unknowns, s.volume);
+                kept += 1;
+            }
+            // past the table shooting's end (beyond its fold the film stretches): the fold
+            // estimate refines the fold from the points before it
+            _ if kept == 0 => {
+                p.points.pop();
+            }
+            // an earlier point that fails on its own: keep its coarse values
+            _ => kept += 1,
+        }
+    }
+    p
 }
 
 /// Fold volume V_f of a load column: the minimum of V(s_l) along its slack family, for a
