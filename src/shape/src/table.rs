@@ -922,12 +922,11 @@ fn floor_envelope(floor: &[f64], ny: usize, slope: f64) -> Vec<f64> {
 }
 
 /// A column's path from the coarse shooting ([`PATH_STEPS`]) with its end on the table's
-/// ([`BVP_STEPS`]): near the family's end (its fold, the conditioning limit or a slack base)
-/// the coarse path can reach a little beyond the table's shooting (found: Nevada at sea
-/// level without payload or fittings, where a node below the fine family's end failed). Its
-/// last points, three of them (the fold estimate fits them), are re-solved on the table's
-/// shooting and take its unknowns and volumes; a last point that fails there, or stretches
-/// its film, is dropped.
+/// ([`BVP_STEPS`]), so that the floor and the fold estimate rest on the table's own shapes:
+/// its last three points (the fold estimate fits them) are re-solved on the table's shooting
+/// and take its unknowns and volumes. Near the family's end (its fold, the conditioning
+/// limit or a slack base) the coarse path can reach a little beyond the table's shooting; a
+/// last point that fails there, or stretches its film, is dropped.
 fn ended_on(bvp: &Bvp, g: LoadGroups, mut p: PathResult) -> PathResult {
     let tol = 1e-9 * bvp.geometry().r_top();
     let mut kept = 0;
