@@ -211,8 +211,8 @@ def test_wine_dll_matches_the_linux_library(flights, nevada):
     # in the last bit. With inputs held the two hours differed by 1.3e-10 m; with the
     # built-in environment (sun position and fluxes through sin/cos/exp/pow at every
     # right-hand side) the flight amplifies such bits as its climb speeds up after 1.5 h:
-    # 4.1e-3 m after two hours, as much as a 1e-9 m change of the launch altitude moves the
-    # Linux flight itself (4.2e-3 m; docs/platforms.md). Three times that sensitivity (and at
+    # 1.3e-2 m after two hours, as much as a 1e-9 m change of the launch altitude moves the
+    # Linux flight itself (1.5e-2 m; docs/platforms.md). Three times that sensitivity (and at
     # least 1 mm) still catches a real divergence (a wrong branch or event: metres).
     bound = max(1e-3, 3.0 * launch_sensitivity(nevada))
     assert diff < bound, f"max |z_win64 - z_linux64| = {diff} m, bound {bound} m"
