@@ -73,7 +73,11 @@ fn runs_at_the_design_range_corners_share_its_table() {
                                 ..p.clone()
                             };
                             // a corner the envelope cannot hold (a full ZP) is not a run
-                            let Ok((_, r)) = shape_table_for(&q, &i) else { continue };
+                            let r = match shape_table_for(&q, &i) {
+                                Ok((_, r)) => r,
+                                Err(e) if e.to_string().contains("the envelope holds only") => continue,
+                                Err(e) => panic!("{name}: z0 {z0}, payload {m_payload}: {e}"),
+                            };
                             runs += 1;
                             assert_eq!(r, range, "{name}: z0 {z0}, payload {m_payload}, fittings {m_fittings}, free lift {free_lift0}, dP_SP0 {dp_sp0}");
                         }
