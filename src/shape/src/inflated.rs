@@ -27,8 +27,22 @@ pub struct MeridianPoint {
 
 /// Sphere-cone-sphere meridian of the fully inflated ZP envelope.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(from = "StoredGeometry", into = "StoredGeometry")]
+#[serde(from = "Meridian", into = "Meridian")]
 pub struct InflatedGeometry {
+    m: Meridian,
+    /// Surface area below the lower tangent point, below the upper one and of the whole
+    /// meridian [m2]: derived from the meridian (not stored), so that
+    /// [`InflatedGeometry::area_below`], evaluated in every right-hand side through the film
+    /// masses, does not recompute them.
+    areas: [f64; 3],
+    /// `alpha.sin_cos()`, derived likewise: the cone's zone areas and points read it.
+    sin_cos_alpha: (f64, f64),
+}
+
+/// The meridian's defining lengths: the stored form of [`InflatedGeometry`] (tables and
+/// saved states keep this layout; the derived areas are recomputed on reading).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Meridian {
     r_b: f64,
     r_t: f64,
     alpha: f64,
@@ -44,50 +58,25 @@ pub struct InflatedGeometry {
     z2: f64,
     /// Height of the upper sphere's centre.
     z_ct: f64,
-    /// Surface area below the lower tangent point, below the upper one and of the whole
-    /// meridian [m2]: derived from the fields above (not stored), so that
-    /// [`InflatedGeometry::area_below`], evaluated in every right-hand side through the film
-    /// masses, does not recompute them.
-    areas: [f64; 3],
-    /// `alpha.sin_cos()`, derived likewise: the cone's zone areas and points read it.
-    sin_cos_alpha: (f64, f64),
 }
 
-/// The stored form of [`InflatedGeometry`]: its fields without the derived areas.
-#[derive(Clone, Serialize, Deserialize)]
-struct StoredGeometry {
-    r_b: f64,
-    r_t: f64,
-    alpha: f64,
-    s1: f64,
-    s2: f64,
-    s_eq: f64,
-    s_top: f64,
-    z1: f64,
-    z2: f64,
-    z_ct: f64,
-}
-
-impl From<StoredGeometry> for InflatedGeometry {
-    fn from(g: StoredGeometry) -> Self {
-        let StoredGeometry { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct } = g;
-        let sin_cos_alpha = alpha.sin_cos();
-        let mut out =
-            Self { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct, areas: [0.0; 3], sin_cos_alpha };
+impl From<Meridian> for InflatedGeometry {
+    fn from(m: Meridian) -> Self {
+        let sin_cos_alpha = m.alpha.sin_cos();
+        let mut out = Self { m, areas: [0.0; 3], sin_cos_alpha };
         // (as area_below computed them)
         let (_, ca) = sin_cos_alpha;
-        let a1 = 2.0 * PI * r_b * z1;
-        let a2 = a1 + PI * (r_b * ca + r_t * ca) * (s2 - s1);
+        let a1 = 2.0 * PI * m.r_b * m.z1;
+        let a2 = a1 + PI * (m.r_b * ca + m.r_t * ca) * (m.s2 - m.s1);
         out.areas = [a1, a2, 0.0];
-        out.areas[2] = out.area_below(s_top);
+        out.areas[2] = out.area_below(m.s_top);
         out
     }
 }
 
-impl From<InflatedGeometry> for StoredGeometry {
+impl From<InflatedGeometry> for Meridian {
     fn from(g: InflatedGeometry) -> Self {
-        let InflatedGeometry { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct, .. } = g;
-        Self { r_b, r_t, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct }
+        g.m
     }
 }
 
@@ -127,52 +116,52 @@ impl InflatedGeometry {
         let z1 = r_bottom * (1.0 - sa);
         let z2 = z1 + cone * ca;
         let z_ct = z2 + r_top * sa;
-        Ok(StoredGeometry { r_b: r_bottom, r_t: r_top, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct }.into())
+        Ok(Meridian { r_b: r_bottom, r_t: r_top, alpha, s1, s2, s_eq, s_top, z1, z2, z_ct }.into())
     }
 
     pub fn r_bottom(&self) -> f64 {
-        self.r_b
+        self.m.r_b
     }
     pub fn r_top(&self) -> f64 {
-        self.r_t
+        self.m.r_t
     }
     pub fn cone_half_angle(&self) -> f64 {
-        self.alpha
+        self.m.alpha
     }
     /// Arc length of the lower tangent point (lower sphere to cone).
     pub fn s_lower_tangent(&self) -> f64 {
-        self.s1
+        self.m.s1
     }
     /// Arc length of the upper tangent point (cone to upper sphere).
     pub fn s_upper_tangent(&self) -> f64 {
-        self.s2
+        self.m.s2
     }
     /// Arc length of the widest radius (upper sphere's equator).
     pub fn s_widest(&self) -> f64 {
-        self.s_eq
+        self.m.s_eq
     }
     /// Total meridian length, bottom apex to top apex.
     pub fn length(&self) -> f64 {
-        self.s_top
+        self.m.s_top
     }
     /// Height of the top apex above the bottom apex.
     pub fn height(&self) -> f64 {
-        self.z_ct + self.r_t
+        self.m.z_ct + self.m.r_t
     }
 
     /// The meridian point at arc length s (clamped to [0, length]).
     pub fn point(&self, s: f64) -> MeridianPoint {
-        let s = s.clamp(0.0, self.s_top);
-        let (r, z, theta) = if s <= self.s1 {
-            let phi = s / self.r_b;
-            (self.r_b * phi.sin(), self.r_b * (1.0 - phi.cos()), FRAC_PI_2 - phi)
-        } else if s <= self.s2 {
-            let d = s - self.s1;
+        let s = s.clamp(0.0, self.m.s_top);
+        let (r, z, theta) = if s <= self.m.s1 {
+            let phi = s / self.m.r_b;
+            (self.m.r_b * phi.sin(), self.m.r_b * (1.0 - phi.cos()), FRAC_PI_2 - phi)
+        } else if s <= self.m.s2 {
+            let d = s - self.m.s1;
             let (sa, ca) = self.sin_cos_alpha;
-            (self.r_b * ca + d * sa, self.z1 + d * ca, self.alpha)
+            (self.m.r_b * ca + d * sa, self.m.z1 + d * ca, self.m.alpha)
         } else {
             let psi = self.psi(s);
-            (self.r_t * psi.sin(), self.z_ct - self.r_t * psi.cos(), FRAC_PI_2 - psi)
+            (self.m.r_t * psi.sin(), self.m.z_ct - self.m.r_t * psi.cos(), FRAC_PI_2 - psi)
         };
         MeridianPoint { s, r, z, theta }
     }
@@ -180,83 +169,83 @@ impl InflatedGeometry {
     /// Meridional curvature dtheta/ds of the fabricated meridian at arc length s [1/m]:
     /// -1/r_b on the lower sphere, 0 on the cone, -1/r_t on the upper sphere.
     pub fn curvature(&self, s: f64) -> f64 {
-        if s <= self.s1 {
-            -1.0 / self.r_b
-        } else if s <= self.s2 {
+        if s <= self.m.s1 {
+            -1.0 / self.m.r_b
+        } else if s <= self.m.s2 {
             0.0
         } else {
-            -1.0 / self.r_t
+            -1.0 / self.m.r_t
         }
     }
 
     /// Polar angle on the upper sphere, from its bottom, at arc length s >= s2.
     fn psi(&self, s: f64) -> f64 {
-        (s - self.s2) / self.r_t + (FRAC_PI_2 - self.alpha)
+        (s - self.m.s2) / self.m.r_t + (FRAC_PI_2 - self.m.alpha)
     }
 
     /// Enclosed volume below arc length s (between the meridian, the axis and the plane
     /// through the point at s) [m3].
     pub fn volume_below(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, self.s_top);
+        let s = s.clamp(0.0, self.m.s_top);
         let cap = |rr: f64, h: f64| PI * h * h * (3.0 * rr - h) / 3.0;
-        if s <= self.s1 {
-            return cap(self.r_b, self.point(s).z);
+        if s <= self.m.s1 {
+            return cap(self.m.r_b, self.point(s).z);
         }
-        let v1 = cap(self.r_b, self.z1);
+        let v1 = cap(self.m.r_b, self.m.z1);
         let ca = self.sin_cos_alpha.1;
-        let r1 = self.r_b * ca;
-        if s <= self.s2 {
+        let r1 = self.m.r_b * ca;
+        if s <= self.m.s2 {
             let p = self.point(s);
-            return v1 + PI * (p.z - self.z1) * (r1 * r1 + r1 * p.r + p.r * p.r) / 3.0;
+            return v1 + PI * (p.z - self.m.z1) * (r1 * r1 + r1 * p.r + p.r * p.r) / 3.0;
         }
-        let r2 = self.r_t * ca;
-        let v2 = v1 + PI * (self.z2 - self.z1) * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
-        let zone = |u: f64| PI * (self.r_t * self.r_t * u - u * u * u / 3.0);
-        let u0 = self.z2 - self.z_ct;
-        let u = self.point(s).z - self.z_ct;
+        let r2 = self.m.r_t * ca;
+        let v2 = v1 + PI * (self.m.z2 - self.m.z1) * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
+        let zone = |u: f64| PI * (self.m.r_t * self.m.r_t * u - u * u * u / 3.0);
+        let u0 = self.m.z2 - self.m.z_ct;
+        let u = self.point(s).z - self.m.z_ct;
         v2 + zone(u) - zone(u0)
     }
 
     /// Surface area of the meridian's surface of revolution below arc length s [m2]: a
     /// sphere zone 2 pi R dz on either sphere, a frustum on the cone.
     pub fn area_below(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, self.s_top);
-        if s <= self.s1 {
+        let s = s.clamp(0.0, self.m.s_top);
+        if s <= self.m.s1 {
             // the height of point(s) alone
-            return 2.0 * PI * self.r_b * (self.r_b * (1.0 - (s / self.r_b).cos()));
+            return 2.0 * PI * self.m.r_b * (self.m.r_b * (1.0 - (s / self.m.r_b).cos()));
         }
         let [a1, a2, _] = self.areas;
-        if s <= self.s2 {
+        if s <= self.m.s2 {
             let (sa, ca) = self.sin_cos_alpha;
-            let r1 = self.r_b * ca;
-            let d = s - self.s1;
+            let r1 = self.m.r_b * ca;
+            let d = s - self.m.s1;
             return a1 + PI * (2.0 * r1 + d * sa) * d;
         }
-        a2 + 2.0 * PI * self.r_t * ((self.z_ct - self.r_t * self.psi(s).cos()) - self.z2)
+        a2 + 2.0 * PI * self.m.r_t * ((self.m.z_ct - self.m.r_t * self.psi(s).cos()) - self.m.z2)
     }
 
     /// Silhouette (side-projected) area below arc length s: integral of 2 r dz [m2].
     pub fn silhouette_below(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, self.s_top);
-        if s <= self.s1 {
+        let s = s.clamp(0.0, self.m.s_top);
+        if s <= self.m.s1 {
             let z = self.point(s).z;
-            return seg(self.r_b, z - self.r_b) - seg(self.r_b, -self.r_b);
+            return seg(self.m.r_b, z - self.m.r_b) - seg(self.m.r_b, -self.m.r_b);
         }
-        let p1 = seg(self.r_b, self.z1 - self.r_b) - seg(self.r_b, -self.r_b);
+        let p1 = seg(self.m.r_b, self.m.z1 - self.m.r_b) - seg(self.m.r_b, -self.m.r_b);
         let ca = self.sin_cos_alpha.1;
-        let r1 = self.r_b * ca;
-        if s <= self.s2 {
+        let r1 = self.m.r_b * ca;
+        if s <= self.m.s2 {
             let p = self.point(s);
-            return p1 + (p.z - self.z1) * (r1 + p.r);
+            return p1 + (p.z - self.m.z1) * (r1 + p.r);
         }
-        let p2 = p1 + (self.z2 - self.z1) * (r1 + self.r_t * ca);
+        let p2 = p1 + (self.m.z2 - self.m.z1) * (r1 + self.m.r_t * ca);
         let z = self.point(s).z;
-        p2 + seg(self.r_t, z - self.z_ct) - seg(self.r_t, self.z2 - self.z_ct)
+        p2 + seg(self.m.r_t, z - self.m.z_ct) - seg(self.m.r_t, self.m.z2 - self.m.z_ct)
     }
 
     /// Enclosed volume of the inflated envelope [m3].
     pub fn volume(&self) -> f64 {
-        self.volume_below(self.s_top)
+        self.volume_below(self.m.s_top)
     }
     /// Film surface area of the inflated envelope [m2].
     pub fn area(&self) -> f64 {
@@ -264,11 +253,11 @@ impl InflatedGeometry {
     }
     /// Silhouette area seen from the side [m2].
     pub fn a_side(&self) -> f64 {
-        self.silhouette_below(self.s_top)
+        self.silhouette_below(self.m.s_top)
     }
     /// Area projected from above: pi times the widest radius squared [m2].
     pub fn a_top(&self) -> f64 {
-        PI * self.r_t * self.r_t
+        PI * self.m.r_t * self.m.r_t
     }
 }
 
