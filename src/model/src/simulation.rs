@@ -963,14 +963,19 @@ impl Ctx<'_> {
         })
     }
 
-    /// Net upward force on the aerobot at rest [N] (ground contact / lift-off).
-    fn net_force_at_rest(&self, modes: Modes, y: &[f64; N], t: f64) -> Result<f64, RhsError> {
+    /// Net upward force on the aerobot at rest [N] (ground contact / lift-off), less a
+    /// lift-off margin of `rtol` of the weight (40 mg of lift for the Nevada preset at
+    /// rtol 1e-6): the aerobot leaves the ground, and a touchdown rests, across this margin,
+    /// so that a lift of zero to the integrator's resolution holds it on the ground instead
+    /// of switching at every sign change of the integration noise (a neutral start on the
+    /// ground with the pump on switched 200 times in 0.1 ms).
+    fn lift_at_rest(&self, modes: Modes, y: &[f64; N], t: f64) -> Result<f64, RhsError> {
         let mut rest = *y;
         rest[VZ] = 0.0;
         rest[VE] = 0.0;
         rest[VN] = 0.0;
         let e = self.evaluate(Modes { on_ground: true, ..modes }, &rest, t)?;
-        Ok(e.f_buoyancy - e.m_total * e.g - e.f_drag[2])
+        Ok(e.f_buoyancy - (1.0 + self.p.rtol) * e.m_total * e.g - e.f_drag[2])
     }
 
     /// The signed event functions of the three modes (0 ZP, 1 SP, 2 ground): positive
@@ -988,8 +993,7 @@ impl Ctx<'_> {
         let g_sp = thermal::sp_taut_function(modes.zp_full, &inv);
         let zp = if modes.zp_full { -g_zp } else { g_zp };
         let sp = if modes.sp_slack { g_sp } else { -g_sp };
-        let ground =
-            if modes.on_ground { self.net_force_at_rest(modes, y, t)? } else { self.p.z_ground - y[Z] };
+        let ground = if modes.on_ground { self.lift_at_rest(modes, y, t)? } else { self.p.z_ground - y[Z] };
         // The SP burst (index BURST_EVENT): its gauge pressure minus the burst pressure
         // `sp_burst_factor * dP_SP_max`. Not a mode switch: a terminal event, located like
         // the others but never settled.
@@ -1035,7 +1039,7 @@ impl Ctx<'_> {
                     y[VZ] = 0.0;
                     y[VE] = 0.0;
                     y[VN] = 0.0;
-                    if self.net_force_at_rest(*modes, y, t)? <= 0.0 {
+                    if self.lift_at_rest(*modes, y, t)? <= 0.0 {
                         modes.on_ground = true;
                         report.touched_down = Some(t);
                     }

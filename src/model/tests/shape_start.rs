@@ -82,6 +82,88 @@ fn nevada_starts_every_250_m_from_launch_until_the_zp_is_full() {
     assert!(started >= 4, "started at {started} altitudes only");
 }
 
+/// A neutrally buoyant start on the ground with the pump on from the start: the aerobot
+/// settles on the ground and stays there (its free lift falls below zero), every step
+/// succeeds. Found at the Nevada design range's sea-level corner (payload and fittings
+/// -10 %, SP at 2 kPa, at night): the lift at rest was zero to the integrator's resolution,
+/// and the ground contact switched at every sign change of its noise, 200 times in the
+/// first 0.1 ms, which failed the step; lift-off now needs `rtol` of the weight.
+#[test]
+fn a_neutral_start_on_the_ground_with_the_pump_on_rests_there() {
+    let (p, i) = preset("nevada");
+    let q = Params {
+        z0: 0.0,
+        z_ground: 0.0,
+        free_lift0: 0.0,
+        m_payload: 0.9 * p.m_payload,
+        m_fittings: 0.9 * p.m_fittings,
+        dp_sp0: 2000.0,
+        start_utc: "2022-07-16T04:00:00Z".to_string(),
+        ..p.clone()
+    };
+    let inputs = Inputs { pump_cmd: 1.0, ..i };
+    let mut sim = simulation(&q, &inputs).unwrap();
+    for k in 1..=360 {
+        sim.do_step(10.0 * k as f64, &inputs).unwrap_or_else(|e| panic!("step to {} s: {e}", 10 * k));
+    }
+    let o = sim.outputs();
+    assert!(o.on_ground && o.z == 0.0 && o.free_lift < 0.0, "{o:?}");
+}
+
+/// Nevada flights from the design range's corners stay on the paper's slack shapes (no
+/// necked, bridged or below-BVP state): launches neutrally buoyant at sea level, at the
+/// 1300 m launch elevation and at 3 km (ground at sea level for the first), payload and
+/// fittings at their span ends, the SP launched slack or at 2 kPa, flown through the night
+/// (the gas coldest, the ZP fill lowest) for 9 h, with the pump off and held on
+/// throughout (past the SP's rating). The lowest fill met lies 0.022 V_max above the
+/// table's floor (sea level, pumped); the Nevada band without a shape (docs/model-shape.md, "Necked regime",
+/// 0.34-0.66 V_max) is out of their reach.
+#[test]
+fn nevada_design_range_night_flights_stay_on_the_papers_shapes() {
+    let (p, i) = preset("nevada");
+    let start_utc = "2022-07-16T04:00:00Z".to_string(); // 20.1 h local solar time
+    let mut closest = f64::INFINITY;
+    for z0 in [0.0, 1300.0, 3000.0] {
+        for (scale, dp_sp0) in [(0.9, 0.0), (1.1, 2000.0), (0.9, 2000.0), (1.1, 0.0)] {
+            for pump_cmd in [0.0, 1.0] {
+                let q = Params {
+                    z0,
+                    z_ground: p.z_ground.min(z0),
+                    free_lift0: 0.0,
+                    m_payload: scale * p.m_payload,
+                    m_fittings: scale * p.m_fittings,
+                    dp_sp0,
+                    start_utc: start_utc.clone(),
+                    ..p.clone()
+                };
+                let inputs = Inputs { pump_cmd, ..i };
+                let mut sim = simulation(&q, &inputs).unwrap_or_else(|e| panic!("z0 {z0}: {e}"));
+                for k in 1..=(9 * 360) {
+                    sim.do_step(10.0 * k as f64, &inputs).unwrap_or_else(|e| {
+                        panic!("z0 {z0}, x{scale}, dP_SP0 {dp_sp0}, pump {pump_cmd}: {e}")
+                    });
+                    let o = sim.outputs();
+                    let load = ShapeLoad {
+                        v_total: o.v_total,
+                        rho_atm: o.rho_atm,
+                        rho_zp_gas: o.m_zp / o.v_zp,
+                        m_sp_gas: o.m_sp,
+                        g: 9.80665,
+                    };
+                    let s = sim.shape().eval(&load).unwrap();
+                    let what =
+                        format!("z0 {z0}, x{scale}, dP_SP0 {dp_sp0}, pump {pump_cmd}, t {} s", sim.time());
+                    assert!(!(s.necked || s.bridged || s.below_bvp), "{what}: {s:?}");
+                    let above = (o.v_total - sim.shape().v_min(&load).unwrap()) / sim.shape().v_max();
+                    closest = closest.min(above);
+                }
+            }
+        }
+    }
+    println!("closest approach to the table's floor: {closest:.3} V_max");
+    assert!(closest > 0.0);
+}
+
 /// The necked low-fill regime inside the Venus design range uses the families of its own
 /// load columns: from a neutral start at every km of 52-62 km (payload and fittings at their
 /// design-range ends), pumping ZP helium into the SP until its gauge reaches `dP_SP_max`
