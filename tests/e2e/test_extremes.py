@@ -154,3 +154,19 @@ def test_a_venus_solar_day_at_60_s_steps(venus):
         finite_outputs(inst)
     finally:
         inst.free()
+
+
+def test_a_venus_pump_held_below_the_design_band_widens_the_shape_table(venus):
+    """pump_cmd = 1 held for 6 h from a neutral start at 52 km: the aerobot sinks below the
+    design band, past the baked table's densest load (near 45 km). The step that leaves the
+    table's range rebuilds it over a wider range and succeeds, logged once (info); every
+    step succeeds and the aerobot settles below 50 km."""
+    inst = Instance(venus).initialize(params={"z0": 52_000.0, "free_lift0": 0.0},
+                                      inputs={"pump_cmd": 1.0})
+    try:
+        r = run(inst, 6 * HOUR, 60.0, ["z"])
+        assert 40_000.0 < r["z"][-1] < 50_000.0, r["z"][-1]
+        assert count(inst, "left the shape table's load range") == 1, inst.messages()
+        finite_outputs(inst)
+    finally:
+        inst.free()

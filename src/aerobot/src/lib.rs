@@ -242,6 +242,7 @@ fn log_report(log: &mut Logger<'_>, report: &aerobot_model::simulation::StepRepo
         || events.lifted_off.is_some()
         || events.sunrise
         || events.sunset
+        || events.shape_table_widened.is_some()
     {
         log.info(LOG_EVENTS, format_args!("{events}"));
     }

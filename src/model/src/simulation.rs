@@ -73,6 +73,14 @@ const BURST_EVENT: usize = 3;
 const PUMP_STALL_FRACTION: f64 = 0.9;
 /// Most events handled within one communication step before giving up (chattering guard).
 const MAX_EVENTS_PER_STEP: u32 = 200;
+
+/// Widenings of the shape table's range allowed in one step (a step can leave it in
+/// rho_diff and in M_net, each possibly past a first widening).
+const MAX_TABLE_WIDENINGS: u32 = 4;
+
+/// How far past a load that left the shape table's range the rebuilt range reaches, as a
+/// fraction of the old span: a quarter, so that a steady descent rebuilds seldom.
+const TABLE_WIDENING: f64 = 0.25;
 /// Most accepted integrator steps within one communication step, dopri5.f's NMAX: about a
 /// second of computing. A 1-day step at the default h_max of 60 s takes 1 440; a tiny h_max
 /// (or a corrupt restored state) would otherwise keep one step running for hours.
@@ -372,6 +380,19 @@ pub struct StepReport {
     pub sunset: bool,
     /// Number of accepted internal steps taken in this call.
     pub internal_steps: u32,
+    /// The flight left the shape table's load range in this step and the table was rebuilt
+    /// over a wider one (docs/model.md, "Shape table range"): the last widening.
+    pub shape_table_widened: Option<TableWidening>,
+}
+
+/// A widening of the shape table's load range during a step: the load group that left the
+/// range, its value, and the new range.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TableWidening {
+    pub name: &'static str,
+    pub value: f64,
+    pub rho_diff: [f64; 2],
+    pub m_net: [f64; 2],
 }
 
 impl fmt::Display for StepReport {
@@ -417,6 +438,15 @@ impl fmt::Display for StepReport {
         }
         if self.sunset {
             write!(f, "{sep}sunset at the aerobot")?;
+            sep = "; ";
+        }
+        if let Some(w) = self.shape_table_widened {
+            write!(
+                f,
+                "{sep}the flight left the shape table's load range ({} = {}): table rebuilt over \
+                 rho_diff [{}, {}] kg/m3, M_net [{}, {}] kg",
+                w.name, w.value, w.rho_diff[0], w.rho_diff[1], w.m_net[0], w.m_net[1]
+            )?;
         }
         Ok(())
     }
@@ -1861,9 +1891,16 @@ impl Simulation {
     /// error the simulation keeps its state at the start of the call.
     pub fn do_step(&mut self, t_end: f64, inputs: &Inputs) -> Result<StepReport, StepError> {
         let backup = self.core.clone();
-        let report = self.step_to(t_end, inputs)?;
-        match self.try_outputs() {
-            Ok(_) => Ok(report),
+        let mut report = self.step_to(t_end, inputs)?;
+        let mut outputs = self.try_outputs().map(|_| ());
+        if let Err(RhsError::Shape(e)) = &outputs {
+            if let Some(w) = self.widen_shape_table(e) {
+                report.shape_table_widened = Some(w);
+                outputs = self.try_outputs().map(|_| ());
+            }
+        }
+        match outputs {
+            Ok(()) => Ok(report),
             Err(error) => {
                 let t = backup.t;
                 self.core = backup;
@@ -1877,7 +1914,74 @@ impl Simulation {
     /// when asked for ([`try_outputs`](Self::try_outputs)): what a co-simulation step
     /// costs when the master reads no output, or reads them later. On error the simulation
     /// keeps its state at the start of the call.
+    ///
+    /// A step that takes the load outside the shape table's range (a descent far below the
+    /// design range, say) is retried with the table rebuilt over a wider range
+    /// ([`StepReport::shape_table_widened`]; up to `MAX_TABLE_WIDENINGS` times per call).
     pub fn step_to(&mut self, t_end: f64, inputs: &Inputs) -> Result<StepReport, StepError> {
+        let mut widened = None;
+        let mut tries = 0;
+        loop {
+            match self.step_once(t_end, inputs) {
+                Ok(mut report) => {
+                    report.shape_table_widened = widened;
+                    return Ok(report);
+                }
+                Err(e) => {
+                    let StepError::Integration {
+                        error: IntegratorError::Rhs { error: RhsError::Shape(s), .. },
+                        ..
+                    } = &e
+                    else {
+                        return Err(e);
+                    };
+                    if tries == MAX_TABLE_WIDENINGS {
+                        return Err(e);
+                    }
+                    tries += 1;
+                    widened = Some(self.widen_shape_table(s).ok_or(e)?);
+                    // the integrator's FSAL stage and dense output came from the old table
+                    self.core.ode.restart(self.core.t, self.core.y);
+                }
+            }
+        }
+    }
+
+    /// Rebuilds the shape table over a range widened past a load that left it (`error`
+    /// an [`ShapeError::OutOfTableRange`]): the range's end beyond the load moves past it by
+    /// up to `TABLE_WIDENING` of the span. None when `error` is another error or the wider
+    /// table cannot be built (the step then fails with its own error).
+    fn widen_shape_table(&mut self, error: &ShapeError) -> Option<TableWidening> {
+        let ShapeError::OutOfTableRange { name, value, min, max } = *error else {
+            return None;
+        };
+        let mut range = self.shape.range().clone();
+        let span = match name {
+            "rho_diff" => &mut range.rho_diff,
+            "M_net" => &mut range.m_net,
+            _ => return None,
+        };
+        // in whole steps of the padding, so that runs leaving the range alike get the same
+        // table (built once per process, [`ShapeModel::shared`])
+        let pad = TABLE_WIDENING * (max - min);
+        if value > max {
+            span[1] = max + pad * (((value - max) / pad).floor() + 1.0);
+        } else if value < min {
+            span[0] = min - pad * (((min - value) / pad).floor() + 1.0);
+        } else {
+            return None;
+        }
+        if name == "rho_diff" {
+            // a density difference is positive: widen towards zero by halving at most
+            span[0] = span[0].max(0.5 * min);
+        }
+        let shape = ShapeModel::shared(self.shape.design(), &range).ok()?;
+        self.shape = Arc::new(shape);
+        self.outputs = OnceLock::new();
+        Some(TableWidening { name, value, rho_diff: range.rho_diff, m_net: range.m_net })
+    }
+
+    fn step_once(&mut self, t_end: f64, inputs: &Inputs) -> Result<StepReport, StepError> {
         if !(t_end.is_finite() && t_end > self.core.t) {
             return Err(StepError::InvalidTime { t: self.core.t, t_end });
         }
