@@ -231,6 +231,57 @@ fn venus_design_range_necked_states_have_their_own_families() {
     assert!(necked > 100, "only {necked} necked states were met");
 }
 
+/// Flights across the Venus design band meet only the model's physical regimes: the paper's
+/// slack shapes, the necked regime and the transition between them, never a flagged stand-in
+/// (`below_bvp`, `bridged`; docs/model-shape.md "Transition"). Neutral starts at 52 and 53 km
+/// (necked) vent without stop up to the ceiling; starts at 58 and 62 km pump down to 52 km
+/// and stop there. Payload and fittings at their design-range ends, 60 s steps, 12 h each.
+#[test]
+fn venus_design_band_vents_and_pumps_meet_no_flagged_shape() {
+    let (p, i) = preset("venus");
+    let (mut steps, mut necked, mut transition) = (0, 0, 0);
+    for (km, vent) in [(52, true), (53, true), (58, false), (62, false)] {
+        for (payload, fittings) in [(0.9, 0.9), (1.1, 1.1), (0.9, 1.1), (1.1, 0.9)] {
+            let q = Params {
+                z0: 1e3 * km as f64,
+                free_lift0: 0.0,
+                m_payload: payload * p.m_payload,
+                m_fittings: fittings * p.m_fittings,
+                ..p.clone()
+            };
+            let mut inputs = Inputs {
+                vent_cmd: if vent { 1.0 } else { 0.0 },
+                pump_cmd: if vent { 0.0 } else { 1.0 },
+                ..i
+            };
+            let mut sim = simulation(&q, &inputs).unwrap_or_else(|e| panic!("{km} km: {e}"));
+            for k in 1..=(12 * 60) {
+                if !vent && sim.outputs().z < 52_000.0 {
+                    inputs.pump_cmd = 0.0;
+                }
+                sim.do_step(60.0 * k as f64, &inputs).unwrap_or_else(|e| panic!("{km} km: {e}"));
+                let o = sim.outputs();
+                let load = ShapeLoad {
+                    v_total: o.v_total,
+                    rho_atm: o.rho_atm,
+                    rho_zp_gas: o.m_zp / o.v_zp,
+                    m_sp_gas: o.m_sp,
+                    g: 8.87,
+                };
+                let s = sim.shape().eval(&load).unwrap();
+                let what = format!("{km} km, x{payload}/x{fittings}, t {} s, z {:.0} m", sim.time(), o.z);
+                assert!(!s.below_bvp && !s.bridged, "{what}: {s:?}");
+                assert!(o.z > 51_500.0, "{what}: below the band");
+                steps += 1;
+                necked += s.necked as usize;
+                transition += s.transition as usize;
+            }
+        }
+    }
+    println!("{steps} steps: {necked} necked, {transition} in the transition, none flagged");
+    assert!(necked > 100 && transition > 0, "{necked} necked, {transition} transition steps");
+}
+
 /// Timing of `Simulation::new` (nearly all of it the shape table): median of 5 builds with
 /// a fresh geometry each (R_ZP_top changed by 1e-9 relative, so the process-wide cache
 /// misses), and median of 5 with the preset geometry once its table is cached. Run with

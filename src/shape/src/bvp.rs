@@ -442,6 +442,7 @@ impl Bvp {
             below_bvp: false,
             bridged: false,
             necked: false,
+            transition: false,
         };
         ShapeSolution {
             output: out,
@@ -516,6 +517,7 @@ impl Bvp {
             below_bvp: false,
             bridged: false,
             necked: false,
+            transition: false,
         };
         Ok(ShapeSolution {
             output: out,

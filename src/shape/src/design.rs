@@ -207,7 +207,8 @@ pub struct ShapeOutput {
     pub full: bool,
     /// True where the output below the table's floor is not a solution of a physical
     /// model for this load (docs/model-shape.md "Necked regime"): the bridge in V_total from
-    /// the floor shape to the necked family's top, the necked family's lowest shape held
+    /// the floor shape to the necked family's top where it is not the `transition`, the
+    /// necked family's lowest shape held
     /// below its range, or a necked column borrowed from a neighbouring load (then `necked`
     /// is set too); without a necked section the former blend of the floor shape and a
     /// collapsed limit.
@@ -226,4 +227,12 @@ pub struct ShapeOutput {
     /// single-free-section BVP); node 2 (SP film exposed to ZP gas) is empty.
     #[serde(default)]
     pub necked: bool,
+    /// True in the transition between the paper's slack shapes and the necked regime
+    /// (docs/model-shape.md "Transition"): the band (0.01-0.05 V_max) between the table's
+    /// floor and the necked family's top where a slack shape exists at every fill and both
+    /// at its bottom; the table blends the floor's slack shape into the necked top shape,
+    /// linearly in V_total (the envelope's snap from one to the other, spread over the band
+    /// so the outputs stay continuous).
+    #[serde(default)]
+    pub transition: bool,
 }

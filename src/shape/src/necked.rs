@@ -255,6 +255,7 @@ impl Bvp {
             below_bvp: false,
             bridged: false,
             necked: true,
+            transition: false,
         };
         Ok(NeckSolution {
             output: out,

@@ -181,6 +181,10 @@ pub struct TableStats {
     /// Load columns with a necked family of their own (the others borrow the nearest one's).
     #[serde(default)]
     pub necked_columns: usize,
+    /// Load columns whose band between the necked top and the floor is the transition
+    /// between the two families (not flagged; docs/model-shape.md "Transition").
+    #[serde(default)]
+    pub transition_columns: usize,
 }
 
 /// The tabulated shape of one envelope geometry and film (the parameters of
@@ -219,6 +223,10 @@ pub(crate) struct LowColumn {
     /// (a stand-in; states it contributes to are flagged `below_bvp`).
     #[serde(default)]
     borrowed: bool,
+    /// The fold volume of this load's slack family (the paper's BVP), when its path ended
+    /// at a fold (docs/model-shape.md "Transition").
+    #[serde(default)]
+    v_fold: Option<f64>,
 }
 
 impl LowColumn {
@@ -458,10 +466,13 @@ impl ShapeModel {
             // the necked family below the floor, at least LOW_BAND V_max under it
             let top = v_lo - LOW_BAND * v_max;
             let bottom = (NECKED_V_BOTTOM * v_max).max(1.02 * design.v_sp());
+            // the paper's family reaches down to its fold v_f (kept for the transition
+            // test in `low_fill`, docs/model-shape.md "Transition")
+            let v_fold = (p.folded && p.points.len() >= 3).then_some(v_ref);
             col.low = bvp.necked_family(*g, Some(top), bottom, NECKED_STEP).and_then(|f| {
                 let (v, data): (Vec<f64>, Vec<[f64; NV]>) =
                     f.iter().filter(|q| q.volume <= top).map(|q| (q.volume, pack_necked(q))).unzip();
-                (v.len() >= 2).then_some(LowColumn { v, data, borrowed: false })
+                (v.len() >= 2).then_some(LowColumn { v, data, borrowed: false, v_fold })
             });
             Ok(col)
         })?;
@@ -492,6 +503,18 @@ impl ShapeModel {
         };
         stats.necked_nodes = low.iter().map(|c| c.v.len()).sum();
         stats.necked_columns = cols.iter().filter(|c| c.low.is_some()).count();
+        stats.transition_columns = cols
+            .iter()
+            .zip(&v_lo_col)
+            .filter(|(c, &v_lo)| {
+                c.low.as_ref().is_some_and(|l| {
+                    l.v_fold.is_some_and(|vf| {
+                        vf <= l.v[0] - TRANSITION_FOLD_MARGIN * v_max
+                            && v_lo - l.v[0] <= TRANSITION_WIDTH * v_max
+                    })
+                })
+            })
+            .count();
         for c in cols {
             stats.nodes += c.nodes;
             stats.bridged_nodes += c.bridged;
@@ -734,9 +757,10 @@ impl ShapeModel {
     /// Below the floor with a necked section: the necked family (interpolated linearly over
     /// the load columns at the same fraction u of each column's necked volume range, so that its
     /// top is one shape) below its top v_nt, and between v_nt and the floor a linear bridge
-    /// in V_total from the floor shape to the necked top shape (flagged `below_bvp`: neither
-    /// the paper's BVP nor the necked regime has a shape there for this load,
-    /// docs/model-shape.md "Necked regime"). Below the necked family's lowest volume its last
+    /// in V_total from the floor shape to the necked top shape: the `transition` between
+    /// the two where both exist across the band, else flagged `below_bvp` (neither the
+    /// paper's BVP nor the necked regime has a shape there for this load,
+    /// docs/model-shape.md "Necked regime", "Transition"). Below the necked family's lowest volume its last
     /// shape is held (flagged `below_bvp` too). Continuous in V_total and in the load.
     fn low_fill(
         &self,
@@ -751,7 +775,9 @@ impl ShapeModel {
             let necked_top = self.unpack_necked(&self.necked_at(rho_diff, m_net, 0.0), top);
             let f = if v_lo > top { (v_lo - v_total) / (v_lo - top) } else { 1.0 };
             let mut o = mix(floor, &necked_top, f.clamp(0.0, 1.0));
-            o.below_bvp = true;
+            let snap = self.transition_at(rho_diff, m_net, top, v_lo);
+            o.transition = snap;
+            o.below_bvp = !snap;
             return o;
         }
         let u = if top > bot { (top - v_total) / (top - bot) } else { 1.0 };
@@ -761,6 +787,30 @@ impl ShapeModel {
         self.low_columns(rho_diff, m_net, |c, w| borrowed |= w > 1e-9 && self.t.low[c].borrowed);
         o.below_bvp = u > 1.0 || borrowed;
         o
+    }
+
+    /// Whether the band from the necked top `v_nt` to the floor `v_lo` at this load is the
+    /// transition between the two families (docs/model-shape.md "Transition"): every column
+    /// it interpolates has its own necked family and a slack family that ends at a fold, the
+    /// fold (interpolated like the other per-column values) lies `TRANSITION_FOLD_MARGIN`
+    /// V_max or more below v_nt, so that a slack shape exists at every fill of the band and
+    /// both at its bottom, and the band is at most `TRANSITION_WIDTH` V_max wide.
+    fn transition_at(&self, rho_diff: f64, m_net: f64, v_nt: f64, v_lo: f64) -> bool {
+        let (mut ok, mut wv, mut ws) = (true, 0.0, 0.0);
+        // (a weight of round-off size at a column node does not count)
+        self.low_columns(rho_diff, m_net, |c, w| {
+            if w > 1e-9 {
+                let l = &self.t.low[c];
+                match l.v_fold {
+                    Some(vf) if !l.borrowed => (wv, ws) = (wv + w * vf, ws + w),
+                    _ => ok = false,
+                }
+            }
+        });
+        let v_max = self.t.bvp.v_max();
+        ok && ws > 0.0
+            && wv / ws <= v_nt - TRANSITION_FOLD_MARGIN * v_max
+            && v_lo - v_nt <= TRANSITION_WIDTH * v_max
     }
 
     /// [lowest, highest] volume of the necked section at this load (the columns' ranges
@@ -818,6 +868,7 @@ impl ShapeModel {
             below_bvp: false,
             bridged: false,
             necked: true,
+            transition: false,
         }
     }
 
@@ -890,6 +941,7 @@ impl ShapeModel {
             below_bvp: false,
             bridged: false,
             necked: false,
+            transition: false,
         }
     }
 }
@@ -1101,6 +1153,16 @@ fn pack(o: &ShapeOutput) -> [f64; NV] {
 /// Smallest distance of the necked section's top below the table's floor, as a fraction of
 /// V_max: the bridge between them keeps the low-fill outputs continuous.
 const LOW_BAND: f64 = 0.01;
+/// Widest band [V_max] between a column's necked top and its floor that counts as the
+/// transition between the two families (a floor raised far above its fold by the floors'
+/// Lipschitz envelope leaves a wide band whose bridge stands in for slack shapes the table
+/// does not hold: flagged `below_bvp` instead).
+const TRANSITION_WIDTH: f64 = 0.05;
+/// How far [V_max] the interpolated fold must lie below the necked top for the band to be
+/// the transition: three times the largest error of the interpolated fold against the
+/// loads' own folds measured on the presets' design-range tables (1.6e-3 V_max, test
+/// `the_transition_band_has_a_slack_shape_at_every_fill_and_a_necked_one_at_its_bottom`).
+const TRANSITION_FOLD_MARGIN: f64 = 0.005;
 /// The necked section ends at this fraction of V_max (at least 1.02 V_SP), or where its
 /// solves fail: the lowest design-range start is the Venus preset's at 0.25 V_max, and deeper
 /// in the column family the bubble's bottom flattens (docs/model-shape.md "Necked regime").
@@ -1144,6 +1206,7 @@ fn mix(a: &ShapeOutput, b: &ShapeOutput, f: f64) -> ShapeOutput {
         below_bvp: false,
         bridged: false,
         necked: false,
+        transition: false,
     }
 }
 
