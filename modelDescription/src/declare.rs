@@ -98,8 +98,8 @@ macro_rules! boolean {
     };
 }
 
-/// An enumeration parameter: `$from` turns the FMI integer into the field's type, or
-/// refuses it with a message (see the module docs).
+/// An enumeration parameter (`$from` turns the FMI integer into the field's type, or
+/// refuses it with a message, see the module docs) or output.
 #[macro_export]
 macro_rules! enumeration {
     (param $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $from:path, $desc:expr) => {
@@ -123,6 +123,22 @@ macro_rules! enumeration {
                     Ok(())
                 }),
             },
+        }
+    };
+    (output $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $desc:expr) => {
+        $crate::Entry {
+            name: $name,
+            value_reference: $vr,
+            causality: $crate::Causality::Output,
+            variability: $crate::Variability::Discrete,
+            initial: None,
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: $desc,
+            path: stringify!($($f).+),
+            access: $crate::Access::Enumeration { type_name: $ty, get: |v| v.$($f).+ as i32, set: None },
         }
     };
 }

@@ -141,3 +141,33 @@ def test_a_vent_into_a_full_zp_raises_dp_zp_past_its_rating(nevada):
     assert after > before + 500.0
     assert after > rating and over is True
     assert len(warnings) == (1 if before <= rating else 0), warnings
+
+
+def test_shape_regime_follows_a_venus_vent_climb_from_the_necked_start(venus):
+    """shape_regime (full 1, slack 2, transition 3, necked 4, stand_in 5): the Venus FMU
+    started neutral at 52 km is necked; venting without stop it rises through the transition
+    and the slack shapes to the full ZP at its ceiling, in that order, never a stand-in
+    (docs/model-shape.md, "Transition")."""
+    inst = Instance(venus).initialize({"z0": 52_000.0, "free_lift0": 0.0}, {"vent_cmd": 1.0})
+    try:
+        regimes = [inst.get("shape_regime")]
+        t = 0.0
+        while t < 12 * 3600.0:
+            inst.slave.doStep(currentCommunicationPoint=t, communicationStepSize=60.0)
+            t += 60.0
+            regimes.append(inst.get("shape_regime"))
+        z = inst.get("z")
+    finally:
+        inst.free()
+    order = [r for k, r in enumerate(regimes) if k == 0 or r != regimes[k - 1]]
+    print("regimes in order:", order, "steps in each:", {r: regimes.count(r) for r in set(regimes)},
+          f"z at 12 h {z:.0f} m")
+    assert order == [4, 3, 2, 1], order
+
+
+def test_shape_regime_of_the_nevada_default_start_is_slack(nevada):
+    inst = Instance(nevada).initialize()
+    try:
+        assert inst.get("shape_regime") == 2
+    finally:
+        inst.free()

@@ -62,5 +62,6 @@ pub use dopri as integrator;
 
 pub use environment::EnvironmentModel;
 pub use vars::{
-    EnvironmentSource, ExternalConvection, Inputs, ModelValues, Outputs, Params, Planet, ThermalInit,
+    EnvironmentSource, ExternalConvection, Inputs, ModelValues, Outputs, Params, Planet, ShapeRegime,
+    ThermalInit,
 };

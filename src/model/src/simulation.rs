@@ -48,7 +48,7 @@ use crate::integrator::{Dopri5, IntegratorError, Options, ShortMethod};
 use crate::shape::{ShapeDesign, ShapeError, ShapeFields, ShapeLoad, ShapeModel, ShapeOutput, ShapeRange};
 use crate::thermal::{self, GasFlows, GasInventory, GasState, Modes};
 use crate::transfer::{self, GasTransfer, TransferHardware, TransferState};
-use crate::vars::{Inputs, Outputs, Params, ThermalInit};
+use crate::vars::{Inputs, Outputs, Params, ShapeRegime, ThermalInit};
 
 /// Number of continuous states.
 pub const N: usize = 15;
@@ -1867,6 +1867,7 @@ impl Simulation {
             pump_energy: y[EPUMP],
             a_top: e.shape.a_top,
             a_side: e.shape.a_side,
+            shape_regime: ShapeRegime::of(&e.shape),
             zp_full: modes.zp_full,
             sp_slack: modes.sp_slack,
             sp_overpressure: self.core.flags.sp_overpressure,

@@ -50,6 +50,46 @@ pub enum ThermalInit {
     Air = 2,
 }
 
+/// Which of the shape model's regimes the envelope is in (docs/model-shape.md): the output
+/// `shape_regime`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeRegime {
+    /// The ZP is fully inflated: the fabricated geometry.
+    Full = 1,
+    /// The paper's slack shape (Eqs. 6-8: one free, zero-hoop-stress section).
+    #[default]
+    Slack = 2,
+    /// Between the slack shapes and the necked regime, where both exist: the snap from one
+    /// to the other spread over a narrow band of fills ("Transition").
+    Transition = 3,
+    /// The necked low-fill regime: the SP wrapped in the ZP film, a collapsed column, the
+    /// gas in a bubble at the top ("Necked regime").
+    Necked = 4,
+    /// No shape of the model exists for this load and fill: an interpolation between the
+    /// nearest shapes stands in (the branch gap near full inflation, the bridge where
+    /// neither family has a shape, the necked family's lowest shape held, a borrowed
+    /// family). The design ranges' flights do not meet it (docs/model-shape.md).
+    StandIn = 5,
+}
+
+impl ShapeRegime {
+    /// The regime of a shape model's output.
+    pub fn of(s: &crate::shape::ShapeOutput) -> Self {
+        if s.full {
+            Self::Full
+        } else if s.below_bvp || s.bridged {
+            Self::StandIn
+        } else if s.transition {
+            Self::Transition
+        } else if s.necked {
+            Self::Necked
+        } else {
+            Self::Slack
+        }
+    }
+}
+
 /// Design and configuration parameters (FMI causality `parameter`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -380,6 +420,8 @@ pub struct Outputs {
     pub pump_energy: f64,
     pub a_top: f64,
     pub a_side: f64,
+    /// The shape model's regime (docs/model-shape.md).
+    pub shape_regime: ShapeRegime,
     /// Envelope limit flags (docs/requirements.md section 3, "Limits of the envelopes").
     pub zp_full: bool,
     pub sp_slack: bool,

@@ -10,7 +10,7 @@
 //! outputs 200-299 (Boolean flags 280-289). A new variable takes a free number in its
 //! block; no other variable is renumbered.
 
-use aerobot_model::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ThermalInit};
+use aerobot_model::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ShapeRegime, ThermalInit};
 use model_description::{boolean, enumeration, real};
 use model_description::{
     Access, Causality, DefaultExperiment, Entry, EnumItem, EnumerationType, LogCategory, ModelDescription,
@@ -24,6 +24,7 @@ pub const PLANET_TYPE: &str = "Planet";
 pub const EXTERNAL_CONVECTION_TYPE: &str = "ExternalConvection";
 pub const ENVIRONMENT_TYPE: &str = "Environment";
 pub const THERMAL_INIT_TYPE: &str = "ThermalInit";
+pub const SHAPE_REGIME_TYPE: &str = "ShapeRegime";
 
 /// What `generationTool` says; the version is the workspace's.
 pub const GENERATION_TOOL: &str = concat!("aerobot fmu-build ", env!("CARGO_PKG_VERSION"));
@@ -85,7 +86,7 @@ fn set_start_utc(v: &mut ModelValues, x: &str) -> Result<(), String> {
 // path in ModelValues, unit, display unit (`_` for none), [min, max], description.
 
 /// The table, in declaration order (the order of ModelVariables and of the docs).
-static TABLE: [Entry<ModelValues>; 114] = [
+static TABLE: [Entry<ModelValues>; 115] = [
     // --- inputs (docs/requirements.md section 4; start values are the standalone defaults) ---------
     real!(input 1, "pump_cmd", inputs.pump_cmd, "1", "%", [0.0, 1.0],
         "Pump command, fraction of the rated pump volume flow V_dot_pump (paper Eq. 3)"),
@@ -299,6 +300,8 @@ static TABLE: [Entry<ModelValues>; 114] = [
     // --- outputs: shape (paper Eqs. 6-8) ----------------------------------------------
     real!(output 260, "A_top", outputs.a_top, "m2", _, "Area of the balloon projected from above (vertical drag area)"),
     real!(output 261, "A_side", outputs.a_side, "m2", _, "Silhouette area of the balloon seen from the side (horizontal drag area)"),
+    enumeration!(output 262, "shape_regime", outputs.shape_regime, SHAPE_REGIME_TYPE,
+        "Regime of the envelope's shape: full (fabricated geometry), slack (the paper's Eqs. 6-8), transition (between slack and necked, where both exist), necked (SP wrapped, film collapsed into a column, gas bubble on top) or stand_in (no shape of the model for this load and fill: an interpolation of the nearest shapes)"),
     // --- outputs: envelope limits (docs/requirements.md section 3) ------------------------------------
     boolean!(output 280, "zp_full", outputs.zp_full,
         "The ZP envelope is fully inflated: its volume is capped and it holds superpressure"),
@@ -382,6 +385,36 @@ pub fn enumerations() -> Vec<EnumerationType> {
                     name: "air",
                     value: ThermalInit::Air as i32,
                     description: "Every node at the air temperature",
+                },
+            ],
+        },
+        EnumerationType {
+            name: SHAPE_REGIME_TYPE,
+            items: vec![
+                EnumItem {
+                    name: "full",
+                    value: ShapeRegime::Full as i32,
+                    description: "The ZP is fully inflated: the fabricated geometry",
+                },
+                EnumItem {
+                    name: "slack",
+                    value: ShapeRegime::Slack as i32,
+                    description: "The paper's slack shape (Eqs. 6-8)",
+                },
+                EnumItem {
+                    name: "transition",
+                    value: ShapeRegime::Transition as i32,
+                    description: "Between the slack and the necked shapes, where both exist",
+                },
+                EnumItem {
+                    name: "necked",
+                    value: ShapeRegime::Necked as i32,
+                    description: "SP wrapped in the ZP film, the film above it collapsed into a column, the gas in a bubble on top",
+                },
+                EnumItem {
+                    name: "stand_in",
+                    value: ShapeRegime::StandIn as i32,
+                    description: "No shape of the model for this load and fill: an interpolation of the nearest shapes",
                 },
             ],
         },

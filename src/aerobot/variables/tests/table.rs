@@ -113,13 +113,16 @@ fn every_output_field_is_readable_exactly_once() {
         let field = key.trim_start_matches(".outputs.");
         let mut json = serde_json::to_value(&base).unwrap();
         let slot = &mut json["outputs"][field];
+        // (the one enumeration output, shape_regime, defaults to slack)
         let marked = match slot {
             Json::Bool(_) => Value::Boolean(true),
+            Json::String(_) => Value::Integer(aerobot_model::ShapeRegime::Necked as i32),
             _ => Value::Real(1234.5),
         };
         *slot = match &marked {
             Value::Boolean(b) => Json::Bool(*b),
             Value::Real(x) => serde_json::json!(*x),
+            Value::Integer(_) => Json::String("necked".into()),
             _ => unreachable!(),
         };
         let v: ModelValues = serde_json::from_value(json).unwrap();
@@ -355,7 +358,10 @@ fn xml_structure_is_fmi2_cosimulation() {
     }
     let types: BTreeSet<&str> =
         child("TypeDefinitions").children().filter_map(|n| n.attribute("name")).collect();
-    assert_eq!(types, BTreeSet::from(["Planet", "ExternalConvection", "Environment", "ThermalInit"]));
+    assert_eq!(
+        types,
+        BTreeSet::from(["Planet", "ExternalConvection", "Environment", "ThermalInit", "ShapeRegime"])
+    );
 
     let vars: Vec<_> =
         child("ModelVariables").children().filter(|n| n.has_tag_name("ScalarVariable")).collect();
@@ -420,7 +426,7 @@ fn xml_structure_is_fmi2_cosimulation() {
     };
     assert_eq!(indices("Outputs"), output_indices);
     assert_eq!(indices("InitialUnknowns"), output_indices);
-    assert_eq!(output_indices.len(), 42);
+    assert_eq!(output_indices.len(), 43);
 }
 
 #[test]
