@@ -113,49 +113,59 @@ fn a_neutral_start_on_the_ground_with_the_pump_on_rests_there() {
 /// Nevada flights from the design range's corners stay on the paper's slack shapes (no
 /// necked, bridged or below-BVP state): launches neutrally buoyant at sea level, at the
 /// 1300 m launch elevation and at 3 km (ground at sea level for the first), payload and
-/// fittings at their span ends, the SP launched slack or at 2 kPa, flown through the night
-/// (the gas coldest, the ZP fill lowest) for 9 h, with the pump off and held on
-/// throughout (past the SP's rating). The lowest fill met lies 0.022 V_max above the
-/// table's floor (sea level, pumped); the Nevada band without a shape (docs/model-shape.md, "Necked regime",
-/// 0.34-0.66 V_max) is out of their reach.
+/// fittings at their span ends, the SP launched slack or at 2 kPa; started at night and
+/// flown 9 h through it (the gas coldest), with the pump off or held on throughout (to 2-3
+/// times the SP's rating), and started at noon (the gas warmest, so the least helium for
+/// neutral buoyancy) and flown 18 h through the night, with the pump off or on until the SP
+/// reaches its rating `dP_SP_max`. The lowest fill met lies 0.022 V_max above the table's
+/// floor; the Nevada band without a shape (docs/model-shape.md, "Necked regime", 0.34-0.66
+/// V_max) is out of their reach. (Noon starts pumped on past the rating through the
+/// night do reach below the floor: `shape_regime` stand_in.)
 #[test]
-fn nevada_design_range_night_flights_stay_on_the_papers_shapes() {
+fn nevada_design_range_flights_through_the_night_stay_on_the_papers_shapes() {
     let (p, i) = preset("nevada");
-    let start_utc = "2022-07-16T04:00:00Z".to_string(); // 20.1 h local solar time
     let mut closest = f64::INFINITY;
-    for z0 in [0.0, 1300.0, 3000.0] {
-        for (scale, dp_sp0) in [(0.9, 0.0), (1.1, 2000.0), (0.9, 2000.0), (1.1, 0.0)] {
-            for pump_cmd in [0.0, 1.0] {
-                let q = Params {
-                    z0,
-                    z_ground: p.z_ground.min(z0),
-                    free_lift0: 0.0,
-                    m_payload: scale * p.m_payload,
-                    m_fittings: scale * p.m_fittings,
-                    dp_sp0,
-                    start_utc: start_utc.clone(),
-                    ..p.clone()
-                };
-                let inputs = Inputs { pump_cmd, ..i };
-                let mut sim = simulation(&q, &inputs).unwrap_or_else(|e| panic!("z0 {z0}: {e}"));
-                for k in 1..=(9 * 360) {
-                    sim.do_step(10.0 * k as f64, &inputs).unwrap_or_else(|e| {
-                        panic!("z0 {z0}, x{scale}, dP_SP0 {dp_sp0}, pump {pump_cmd}: {e}")
-                    });
-                    let o = sim.outputs();
-                    let load = ShapeLoad {
-                        v_total: o.v_total,
-                        rho_atm: o.rho_atm,
-                        rho_zp_gas: o.m_zp / o.v_zp,
-                        m_sp_gas: o.m_sp,
-                        g: 9.80665,
+    // start (UTC; local solar time 20.1 h and 12.1 h), hours, pump held past the rating
+    for (start_utc, hours, past_rating) in
+        [("2022-07-16T04:00:00Z", 9, true), ("2022-07-16T20:00:00Z", 18, false)]
+    {
+        for z0 in [0.0, 1300.0, 3000.0] {
+            for (scale, dp_sp0) in [(0.9, 0.0), (1.1, 2000.0), (0.9, 2000.0), (1.1, 0.0)] {
+                for pump in [false, true] {
+                    let q = Params {
+                        z0,
+                        z_ground: p.z_ground.min(z0),
+                        free_lift0: 0.0,
+                        m_payload: scale * p.m_payload,
+                        m_fittings: scale * p.m_fittings,
+                        dp_sp0,
+                        start_utc: start_utc.to_string(),
+                        ..p.clone()
                     };
-                    let s = sim.shape().eval(&load).unwrap();
-                    let what =
-                        format!("z0 {z0}, x{scale}, dP_SP0 {dp_sp0}, pump {pump_cmd}, t {} s", sim.time());
-                    assert!(!(s.necked || s.bridged || s.below_bvp), "{what}: {s:?}");
-                    let above = (o.v_total - sim.shape().v_min(&load).unwrap()) / sim.shape().v_max();
-                    closest = closest.min(above);
+                    let mut inputs = Inputs { pump_cmd: if pump { 1.0 } else { 0.0 }, ..i };
+                    let mut sim = simulation(&q, &inputs).unwrap_or_else(|e| panic!("z0 {z0}: {e}"));
+                    let what = |t: f64| {
+                        format!("{start_utc}, z0 {z0}, x{scale}, dP_SP0 {dp_sp0}, pump {pump}, t {t} s")
+                    };
+                    for k in 1..=(hours * 360) {
+                        if !past_rating && sim.outputs().dp_sp >= q.dp_sp_max {
+                            inputs.pump_cmd = 0.0;
+                        }
+                        sim.do_step(10.0 * k as f64, &inputs)
+                            .unwrap_or_else(|e| panic!("{}: {e}", what(sim.time())));
+                        let o = sim.outputs();
+                        let load = ShapeLoad {
+                            v_total: o.v_total,
+                            rho_atm: o.rho_atm,
+                            rho_zp_gas: o.m_zp / o.v_zp,
+                            m_sp_gas: o.m_sp,
+                            g: 9.80665,
+                        };
+                        let s = sim.shape().eval(&load).unwrap();
+                        assert!(!(s.necked || s.bridged || s.below_bvp), "{}: {s:?}", what(sim.time()));
+                        let above = (o.v_total - sim.shape().v_min(&load).unwrap()) / sim.shape().v_max();
+                        closest = closest.min(above);
+                    }
                 }
             }
         }
