@@ -1963,12 +1963,15 @@ impl Simulation {
             _ => return None,
         };
         // in whole steps of the padding, so that runs leaving the range alike get the same
-        // table (built once per process, [`ShapeModel::shared`])
+        // table (built once per process, [`ShapeModel::shared`]); by at most the old span
+        // at a time, so that one widening's build stays as cheap as the first table's (a
+        // load far out, a corrupt state say, takes several widenings and then fails)
         let pad = TABLE_WIDENING * (max - min);
+        let steps = |d: f64| pad * ((d / pad).floor() + 1.0).min(1.0 / TABLE_WIDENING);
         if value > max {
-            span[1] = max + pad * (((value - max) / pad).floor() + 1.0);
+            span[1] = max + steps(value - max);
         } else if value < min {
-            span[0] = min - pad * (((min - value) / pad).floor() + 1.0);
+            span[0] = min - steps(min - value);
         } else {
             return None;
         }
