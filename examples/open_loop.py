@@ -38,8 +38,10 @@ class Flight:
         self.outputs = [v.name for v in outs]
         self._real = [v.valueReference for v in outs if v.type == "Real"]
         self._bool = [v.valueReference for v in outs if v.type == "Boolean"]
-        self._order = [n for t in ("Real", "Boolean") for n in (v.name for v in outs if v.type == t)]
-        assert len(self._order) == len(self.outputs), "aerobot outputs are Real or Boolean"
+        self._int = [v.valueReference for v in outs if v.type in ("Integer", "Enumeration")]
+        kinds = (("Real",), ("Boolean",), ("Integer", "Enumeration"))
+        self._order = [n for t in kinds for n in (v.name for v in outs if v.type in t)]
+        assert len(self._order) == len(self.outputs), "aerobot outputs are Real, Boolean or Integer"
 
     @classmethod
     def builtin(cls, fmu, params=None):
@@ -66,9 +68,12 @@ class Flight:
         return self.inst[component].get(name)
 
     def values(self):
-        """Every aerobot output now, as a dict (Booleans as 0.0 / 1.0), in `outputs` order."""
+        """Every aerobot output now, as a dict (Booleans as 0.0 / 1.0, Enumerations as their
+        numbers), in `outputs` order."""
         fmu = self.aerobot.fmu
-        got = dict(zip(self._order, [*fmu.getReal(self._real), *map(float, fmu.getBoolean(self._bool))]))
+        ints = fmu.getInteger(self._int) if self._int else []
+        got = dict(zip(self._order, [*fmu.getReal(self._real), *map(float, fmu.getBoolean(self._bool)),
+                                     *map(float, ints)]))
         return {n: got[n] for n in self.outputs}
 
     def local_solar_time(self):
