@@ -17,9 +17,9 @@ use std::sync::{Arc, Mutex};
 /// Version of the serialized table layout and of the solver that fills it: a table of
 /// another version is rejected (rebuilt), never reinterpreted. 2: the necked section; 3: the
 /// shooting carries the unit tangent instead of theta; 4: the paths on 32 RK4 steps (3 and 4:
-/// the same layout, other values); 5: each necked column says whether it coexists with the
-/// paper's family across the transition band.
-pub const TABLE_FORMAT_VERSION: u32 = 5;
+/// the same layout, other values); 5: each necked column keeps its slack family's fold (the
+/// transition); 6: the necked families on 32 RK4 steps (other values).
+pub const TABLE_FORMAT_VERSION: u32 = 6;
 
 /// Leading bytes of a serialized table.
 const MAGIC: &[u8; 8] = b"AEROSHP\0";

@@ -469,7 +469,7 @@ impl ShapeModel {
             // the paper's family reaches down to its fold v_f (kept for the transition
             // test in `low_fill`, docs/model-shape.md "Transition")
             let v_fold = (p.folded && p.points.len() >= 3).then_some(v_ref);
-            col.low = bvp.necked_family(*g, Some(top), bottom, NECKED_STEP).and_then(|f| {
+            col.low = coarse.necked_family(*g, Some(top), bottom, NECKED_STEP).and_then(|f| {
                 let (v, data): (Vec<f64>, Vec<[f64; NV]>) =
                     f.iter().filter(|q| q.volume <= top).map(|q| (q.volume, pack_necked(q))).unzip();
                 (v.len() >= 2).then_some(LowColumn { v, data, borrowed: false, v_fold })
