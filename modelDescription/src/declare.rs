@@ -102,12 +102,12 @@ macro_rules! boolean {
 /// refuses it with a message, see the module docs) or output.
 #[macro_export]
 macro_rules! enumeration {
-    (param $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $from:path, $desc:expr) => {
+    (@entry $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $desc:expr, $caus:ident, $var:ident, $set:expr) => {
         $crate::Entry {
             name: $name,
             value_reference: $vr,
-            causality: $crate::Causality::Parameter,
-            variability: $crate::Variability::Fixed,
+            causality: $crate::Causality::$caus,
+            variability: $crate::Variability::$var,
             initial: None,
             unit: None,
             display_unit: None,
@@ -115,31 +115,17 @@ macro_rules! enumeration {
             max: None,
             description: $desc,
             path: stringify!($($f).+),
-            access: $crate::Access::Enumeration {
-                type_name: $ty,
-                get: |v| v.$($f).+ as i32,
-                set: Some(|v, x| {
-                    v.$($f).+ = $from(x)?;
-                    Ok(())
-                }),
-            },
+            access: $crate::Access::Enumeration { type_name: $ty, get: |v| v.$($f).+ as i32, set: $set },
         }
     };
+    (param $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $from:path, $desc:expr) => {
+        $crate::enumeration!(@entry $vr, $name, $($f).+, $ty, $desc, Parameter, Fixed, Some(|v, x| {
+            v.$($f).+ = $from(x)?;
+            Ok(())
+        }))
+    };
     (output $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $desc:expr) => {
-        $crate::Entry {
-            name: $name,
-            value_reference: $vr,
-            causality: $crate::Causality::Output,
-            variability: $crate::Variability::Discrete,
-            initial: None,
-            unit: None,
-            display_unit: None,
-            min: None,
-            max: None,
-            description: $desc,
-            path: stringify!($($f).+),
-            access: $crate::Access::Enumeration { type_name: $ty, get: |v| v.$($f).+ as i32, set: None },
-        }
+        $crate::enumeration!(@entry $vr, $name, $($f).+, $ty, $desc, Output, Discrete, None)
     };
 }
 

@@ -18,6 +18,20 @@ fn preset(name: &str) -> (Params, Inputs) {
     (v.params, v.inputs)
 }
 
+/// The shape model's load at the simulation's present state, and its output there (the
+/// shape the outputs' areas come from; g cancels out of the shape).
+fn shape_now(sim: &Simulation) -> (ShapeLoad, aerobot_model::shape::ShapeOutput) {
+    let o = sim.outputs();
+    let load = ShapeLoad {
+        v_total: o.v_total,
+        rho_atm: o.rho_atm,
+        rho_zp_gas: o.m_zp / o.v_zp,
+        m_sp_gas: o.m_sp,
+        g: 9.80665,
+    };
+    (load, sim.shape().eval(&load).expect("the state's shape"))
+}
+
 /// The simulation the FMU would build for `p`: with its built-in environment, if it has one.
 fn simulation(p: &Params, i: &Inputs) -> Result<Simulation, aerobot_model::simulation::ModelError> {
     let env = match p.environment {
@@ -154,14 +168,7 @@ fn nevada_design_range_flights_through_the_night_stay_on_the_papers_shapes() {
                         sim.do_step(10.0 * k as f64, &inputs)
                             .unwrap_or_else(|e| panic!("{}: {e}", what(sim.time())));
                         let o = sim.outputs();
-                        let load = ShapeLoad {
-                            v_total: o.v_total,
-                            rho_atm: o.rho_atm,
-                            rho_zp_gas: o.m_zp / o.v_zp,
-                            m_sp_gas: o.m_sp,
-                            g: 9.80665,
-                        };
-                        let s = sim.shape().eval(&load).unwrap();
+                        let (load, s) = shape_now(&sim);
                         assert!(!(s.necked || s.bridged || s.below_bvp), "{}: {s:?}", what(sim.time()));
                         let above = (o.v_total - sim.shape().v_min(&load).unwrap()) / sim.shape().v_max();
                         closest = closest.min(above);
@@ -271,14 +278,7 @@ fn venus_design_band_vents_and_pumps_meet_no_flagged_shape() {
                 }
                 sim.do_step(60.0 * k as f64, &inputs).unwrap_or_else(|e| panic!("{km} km: {e}"));
                 let o = sim.outputs();
-                let load = ShapeLoad {
-                    v_total: o.v_total,
-                    rho_atm: o.rho_atm,
-                    rho_zp_gas: o.m_zp / o.v_zp,
-                    m_sp_gas: o.m_sp,
-                    g: 8.87,
-                };
-                let s = sim.shape().eval(&load).unwrap();
+                let (_, s) = shape_now(&sim);
                 let what = format!("{km} km, x{payload}/x{fittings}, t {} s, z {:.0} m", sim.time(), o.z);
                 assert!(!s.below_bvp && !s.bridged, "{what}: {s:?}");
                 assert!(o.z > 51_500.0, "{what}: below the band");
