@@ -507,12 +507,9 @@ impl ShapeModel {
             .iter()
             .zip(&v_lo_col)
             .filter(|(c, &v_lo)| {
-                c.low.as_ref().is_some_and(|l| {
-                    l.v_fold.is_some_and(|vf| {
-                        vf <= l.v[0] - TRANSITION_FOLD_MARGIN * v_max
-                            && v_lo - l.v[0] <= TRANSITION_WIDTH * v_max
-                    })
-                })
+                c.low
+                    .as_ref()
+                    .is_some_and(|l| l.v_fold.is_some_and(|vf| is_transition(vf, l.v[0], v_lo, v_max)))
             })
             .count();
         for c in cols {
@@ -807,10 +804,7 @@ impl ShapeModel {
                 }
             }
         });
-        let v_max = self.t.bvp.v_max();
-        ok && ws > 0.0
-            && wv / ws <= v_nt - TRANSITION_FOLD_MARGIN * v_max
-            && v_lo - v_nt <= TRANSITION_WIDTH * v_max
+        ok && ws > 0.0 && is_transition(wv / ws, v_nt, v_lo, self.t.bvp.v_max())
     }
 
     /// [lowest, highest] volume of the necked section at this load (the columns' ranges
@@ -1163,6 +1157,12 @@ const TRANSITION_WIDTH: f64 = 0.05;
 /// loads' own folds measured on the presets' design-range tables (1.6e-3 V_max, test
 /// `the_transition_band_has_a_slack_shape_at_every_fill_and_a_necked_one_at_its_bottom`).
 const TRANSITION_FOLD_MARGIN: f64 = 0.005;
+/// Whether the band from the necked top `v_nt` to the floor `v_lo` is the transition, given
+/// the slack family's fold `v_fold` ([`ShapeModel::transition_at`]).
+fn is_transition(v_fold: f64, v_nt: f64, v_lo: f64, v_max: f64) -> bool {
+    v_fold <= v_nt - TRANSITION_FOLD_MARGIN * v_max && v_lo - v_nt <= TRANSITION_WIDTH * v_max
+}
+
 /// The necked section ends at this fraction of V_max (at least 1.02 V_SP), or where its
 /// solves fail: the lowest design-range start is the Venus preset's at 0.25 V_max, and deeper
 /// in the column family the bubble's bottom flattens (docs/model-shape.md "Necked regime").
