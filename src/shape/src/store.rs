@@ -135,10 +135,11 @@ impl ShapeModel {
             design.validate()?;
             return Ok(Self { design: design.clone(), t });
         }
-        // built outside the lock: other keys do not wait for this one
+        // built outside the lock: other keys do not wait for this one; an instance that
+        // built the same table meanwhile put it in first, and that one is shared
         let m = Self::new(design, range)?;
-        m.insert_shared();
-        Ok(m)
+        let t = insert(m.key(), &m.t, false);
+        Ok(Self { t, ..m })
     }
 
     /// Puts this model's table into the process-wide cache (e.g. one read by
@@ -232,17 +233,22 @@ pub fn release_cache() {
     drop(tables);
 }
 
-fn insert(key: TableKey, t: &Arc<Table>, baked: bool) {
+/// Puts `t` into the cache unless a table of the same key and range is there already, and
+/// returns the cached one (the same values: a table is a deterministic function of both).
+fn insert(key: TableKey, t: &Arc<Table>, baked: bool) -> Arc<Table> {
     let mut c = CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if !c.iter().any(|(k, u, _)| *k == key && (Arc::ptr_eq(u, t) || u.range == t.range)) {
-        // baked tables are kept: evict the oldest built one
-        if c.len() >= CACHE_MAX {
-            if let Some(i) = c.iter().position(|e| !e.2) {
-                c.remove(i);
-            }
-        }
-        c.push((key, t.clone(), baked));
+    if let Some((_, u, _)) = c.iter().find(|(k, u, _)| *k == key && (Arc::ptr_eq(u, t) || u.range == t.range))
+    {
+        return u.clone();
     }
+    // baked tables are kept: evict the oldest built one
+    if c.len() >= CACHE_MAX {
+        if let Some(i) = c.iter().position(|e| !e.2) {
+            c.remove(i);
+        }
+    }
+    c.push((key, t.clone(), baked));
+    t.clone()
 }
 
 fn near(a: f64, b: f64) -> bool {

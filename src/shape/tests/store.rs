@@ -78,3 +78,21 @@ fn models_of_one_geometry_share_one_table() {
             .unwrap();
     assert!(!a.shares_table_with(&e));
 }
+
+/// Models of one geometry built at the same time in two threads share one table: both miss
+/// the cache and build, and the second to finish takes the first one's (found by two
+/// design-range tests that ran in parallel and each built the Venus table).
+#[test]
+fn models_built_concurrently_share_one_table() {
+    // a geometry no other test uses
+    let d = ShapeDesign { r_zp_top: 2.46, ..ShapeDesign::nevada() };
+    let r = ShapeRange::for_flight(&d, [0.9, 1.1], [0.13, 0.15], [0.5, 3.0], None);
+    let [a, b] = std::thread::scope(|s| {
+        let h = [
+            s.spawn(|| ShapeModel::shared(&d, &r).unwrap()),
+            s.spawn(|| ShapeModel::shared(&d, &r).unwrap()),
+        ];
+        h.map(|h| h.join().unwrap())
+    });
+    assert!(a.shares_table_with(&b));
+}
