@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use fmu_build::package::{library_extension, platform, write_fmu, FmuContents};
-use model_description::{DefaultExperiment, EnumItem, EnumerationType, ModelDescription};
+use model_description::{DefaultExperiment, EnumerationType, ModelDescription};
 
 /// The cdylib's file stem, which FMI 2.0 requires to be the modelIdentifier.
 const MODEL_IDENTIFIER: &str = "liblag_fmu";
@@ -47,13 +47,10 @@ fn description() -> ModelDescription {
         },
         log_categories: fmi2::log_categories::<lag::Lag>(),
         units: Vec::new(),
-        enumerations: vec![EnumerationType {
-            name: "Mode",
-            items: vec![
-                EnumItem { name: "normal", value: 1, description: "gain k" },
-                EnumItem { name: "doubled", value: 2, description: "gain 2 k" },
-            ],
-        }],
+        enumerations: vec![EnumerationType::new(
+            "Mode",
+            &[("normal", 1, "gain k"), ("doubled", 2, "gain 2 k")],
+        )],
         variables: lag::variables(),
     }
 }

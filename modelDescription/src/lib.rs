@@ -157,6 +157,15 @@ pub struct EnumerationType {
     pub items: Vec<EnumItem>,
 }
 
+impl EnumerationType {
+    /// The type `name` with its items as (name, value, description).
+    pub fn new(name: &'static str, items: &[(&'static str, i32, &'static str)]) -> Self {
+        let items =
+            items.iter().map(|&(name, value, description)| EnumItem { name, value, description }).collect();
+        Self { name, items }
+    }
+}
+
 /// The `DefaultExperiment` element.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {

@@ -32,6 +32,18 @@ fn shape_now(sim: &Simulation) -> (ShapeLoad, aerobot_model::shape::ShapeOutput)
     (load, sim.shape().eval(&load).expect("the state's shape"))
 }
 
+/// The Venus preset `p` released neutrally buoyant at `km`, with its payload and fittings
+/// scaled by the given factors.
+fn venus_neutral(p: &Params, km: u32, payload: f64, fittings: f64) -> Params {
+    Params {
+        z0: 1e3 * km as f64,
+        free_lift0: 0.0,
+        m_payload: payload * p.m_payload,
+        m_fittings: fittings * p.m_fittings,
+        ..p.clone()
+    }
+}
+
 /// The simulation the FMU would build for `p`: with its built-in environment, if it has one.
 fn simulation(p: &Params, i: &Inputs) -> Result<Simulation, aerobot_model::simulation::ModelError> {
     let env = match p.environment {
@@ -198,13 +210,7 @@ fn venus_design_range_necked_states_have_their_own_families() {
     let mut worst_below = f64::NEG_INFINITY;
     for km in 52..=62 {
         for (payload, fittings) in [(0.9, 0.9), (1.1, 1.1), (0.9, 1.1), (1.1, 0.9), (1.0, 1.0)] {
-            let q = Params {
-                z0: 1e3 * km as f64,
-                free_lift0: 0.0,
-                m_payload: payload * p.m_payload,
-                m_fittings: fittings * p.m_fittings,
-                ..p.clone()
-            };
+            let q = venus_neutral(&p, km, payload, fittings);
             let sim = simulation(&q, &i).unwrap_or_else(|e| panic!("{km} km: {e}"));
             let (o, shape) = (sim.outputs(), sim.shape());
             let v_sp = 4.0 / 3.0 * std::f64::consts::PI * q.r_sp.powi(3);
@@ -259,13 +265,7 @@ fn venus_design_band_vents_and_pumps_meet_no_flagged_shape() {
     let (mut steps, mut necked, mut transition) = (0, 0, 0);
     for (km, vent) in [(52, true), (53, true), (58, false), (62, false)] {
         for (payload, fittings) in [(0.9, 0.9), (1.1, 1.1), (0.9, 1.1), (1.1, 0.9)] {
-            let q = Params {
-                z0: 1e3 * km as f64,
-                free_lift0: 0.0,
-                m_payload: payload * p.m_payload,
-                m_fittings: fittings * p.m_fittings,
-                ..p.clone()
-            };
+            let q = venus_neutral(&p, km, payload, fittings);
             let mut inputs = Inputs {
                 vent_cmd: if vent { 1.0 } else { 0.0 },
                 pump_cmd: if vent { 0.0 } else { 1.0 },

@@ -1155,7 +1155,8 @@ const TRANSITION_WIDTH: f64 = 0.05;
 /// How far [V_max] the interpolated fold must lie below the necked top for the band to be
 /// the transition: three times the largest error of the interpolated fold against the
 /// loads' own folds measured on the presets' design-range tables (1.6e-3 V_max, test
-/// `the_transition_band_has_a_slack_shape_at_every_fill_and_a_necked_one_at_its_bottom`).
+/// `the_transition_band_has_a_slack_shape_at_every_fill_and_a_necked_one_at_its_bottom` in
+/// `src/model/tests/design_range.rs`).
 const TRANSITION_FOLD_MARGIN: f64 = 0.005;
 /// Whether the band from the necked top `v_nt` to the floor `v_lo` is the transition, given
 /// the slack family's fold `v_fold` ([`ShapeModel::transition_at`]).

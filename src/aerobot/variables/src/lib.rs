@@ -13,8 +13,8 @@
 use aerobot_model::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ShapeRegime, ThermalInit};
 use model_description::{boolean, enumeration, real};
 use model_description::{
-    Access, Causality, DefaultExperiment, Entry, EnumItem, EnumerationType, LogCategory, ModelDescription,
-    Value, Variability,
+    Access, Causality, DefaultExperiment, Entry, EnumerationType, LogCategory, ModelDescription, Value,
+    Variability,
 };
 
 pub use aerobot_model::preset::{ExperimentOverride, Preset};
@@ -328,96 +328,64 @@ model_description::table_functions!(TABLE: ModelValues, "aerobot FMU");
 /// The enumeration types of the table.
 pub fn enumerations() -> Vec<EnumerationType> {
     vec![
-        EnumerationType {
-            name: PLANET_TYPE,
-            items: vec![
-                EnumItem {
-                    name: "Earth",
-                    value: Planet::Earth as i32,
-                    description: "Earth: US Standard Atmosphere 1976, air",
-                },
-                EnumItem {
-                    name: "Venus",
-                    value: Planet::Venus as i32,
-                    description: "Venus: VIRA reference atmosphere, CO2/N2",
-                },
+        EnumerationType::new(
+            PLANET_TYPE,
+            &[
+                ("Earth", Planet::Earth as i32, "Earth: US Standard Atmosphere 1976, air"),
+                ("Venus", Planet::Venus as i32, "Venus: VIRA reference atmosphere, CO2/N2"),
             ],
-        },
-        EnumerationType {
-            name: EXTERNAL_CONVECTION_TYPE,
-            items: vec![
-                EnumItem {
-                    name: "forced",
-                    value: ExternalConvection::Forced as i32,
-                    description: "Forced convection only (paper Eq. 25)",
-                },
-                EnumItem {
-                    name: "max",
-                    value: ExternalConvection::Max as i32,
-                    description: "The larger of forced and natural convection",
-                },
+        ),
+        EnumerationType::new(
+            EXTERNAL_CONVECTION_TYPE,
+            &[
+                ("forced", ExternalConvection::Forced as i32, "Forced convection only (paper Eq. 25)"),
+                ("max", ExternalConvection::Max as i32, "The larger of forced and natural convection"),
             ],
-        },
-        EnumerationType {
-            name: ENVIRONMENT_TYPE,
-            items: vec![
-                EnumItem {
-                    name: "builtin",
-                    value: EnvironmentSource::Builtin as i32,
-                    description: "The built-in physical environment at the aerobot's time and position",
-                },
-                EnumItem {
-                    name: "inputs",
-                    value: EnvironmentSource::Inputs as i32,
-                    description: "The FMU inputs (an environment FMU, measured data)",
-                },
+        ),
+        EnumerationType::new(
+            ENVIRONMENT_TYPE,
+            &[
+                (
+                    "builtin",
+                    EnvironmentSource::Builtin as i32,
+                    "The built-in physical environment at the aerobot's time and position",
+                ),
+                ("inputs", EnvironmentSource::Inputs as i32, "The FMU inputs (an environment FMU, measured data)"),
             ],
-        },
-        EnumerationType {
-            name: THERMAL_INIT_TYPE,
-            items: vec![
-                EnumItem {
-                    name: "equilibrium",
-                    value: ThermalInit::Equilibrium as i32,
-                    description: "The thermal steady state in the environment at the start",
-                },
-                EnumItem {
-                    name: "air",
-                    value: ThermalInit::Air as i32,
-                    description: "Every node at the air temperature",
-                },
+        ),
+        EnumerationType::new(
+            THERMAL_INIT_TYPE,
+            &[
+                (
+                    "equilibrium",
+                    ThermalInit::Equilibrium as i32,
+                    "The thermal steady state in the environment at the start",
+                ),
+                ("air", ThermalInit::Air as i32, "Every node at the air temperature"),
             ],
-        },
-        EnumerationType {
-            name: SHAPE_REGIME_TYPE,
-            items: vec![
-                EnumItem {
-                    name: "full",
-                    value: ShapeRegime::Full as i32,
-                    description: "The ZP is fully inflated: the fabricated geometry",
-                },
-                EnumItem {
-                    name: "slack",
-                    value: ShapeRegime::Slack as i32,
-                    description: "The paper's slack shape (Eqs. 6-8)",
-                },
-                EnumItem {
-                    name: "transition",
-                    value: ShapeRegime::Transition as i32,
-                    description: "Between the slack and the necked shapes, where both exist",
-                },
-                EnumItem {
-                    name: "necked",
-                    value: ShapeRegime::Necked as i32,
-                    description: "SP wrapped in the ZP film, the film above it collapsed into a column, the gas in a bubble on top",
-                },
-                EnumItem {
-                    name: "stand_in",
-                    value: ShapeRegime::StandIn as i32,
-                    description: "No shape of the model for this load and fill: an interpolation of the nearest shapes",
-                },
+        ),
+        EnumerationType::new(
+            SHAPE_REGIME_TYPE,
+            &[
+                ("full", ShapeRegime::Full as i32, "The ZP is fully inflated: the fabricated geometry"),
+                ("slack", ShapeRegime::Slack as i32, "The paper's slack shape (Eqs. 6-8)"),
+                (
+                    "transition",
+                    ShapeRegime::Transition as i32,
+                    "Between the slack and the necked shapes, where both exist",
+                ),
+                (
+                    "necked",
+                    ShapeRegime::Necked as i32,
+                    "SP wrapped in the ZP film, the film above it collapsed into a column, the gas in a bubble on top",
+                ),
+                (
+                    "stand_in",
+                    ShapeRegime::StandIn as i32,
+                    "No shape of the model for this load and fill: an interpolation of the nearest shapes",
+                ),
             ],
-        },
+        ),
     ]
 }
 
