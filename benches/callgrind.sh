@@ -2,7 +2,7 @@
 # Instruction counts (valgrind --tool=callgrind), which repeat on a shared, noisy machine
 # where timings do not. See benches/README.md.
 #
-# 1. The model alone: 1000 cruise do_steps of 1 s (src/model/benches/cruise_profile.rs),
+# 1. The model alone: 1000 cruise do_steps of 1 s (src/aerobot/physics/benches/cruise_profile.rs),
 #    inputs unchanged and an input changing every step, each without and with reading the
 #    outputs after every step; instructions per step.
 # 2. The FMU driven by fmpy (benches/fmpy_overhead.py --only CASE): the same Python process
@@ -24,7 +24,7 @@ collected() { # the instruction count of a callgrind run's log
 }
 
 if [[ $what == model || $what == all ]]; then
-    bin=$(cargo bench -p aerobot-model --bench cruise_profile --no-run --message-format=json 2>/dev/null |
+    bin=$(cargo bench -p aerobot-physics --bench cruise_profile --no-run --message-format=json 2>/dev/null |
         sed -n 's/.*"executable":"\([^"]*cruise_profile[^"]*\)".*/\1/p' | tail -1)
     [[ -x $bin ]] || { echo "cannot build the cruise_profile bench" >&2; exit 1; }
     echo "== model: 1000 cruise do_steps of 1 s (Nevada, after 1 h), instructions per step =="

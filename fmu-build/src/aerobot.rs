@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use aerobot_model::ModelValues;
+use aerobot_physics::ModelValues;
 use aerobot_variables::{parse_preset, preset_description, variables};
 use model_description::Causality;
 
@@ -18,7 +18,7 @@ pub const DEFAULT_BUILDS: &[(&str, &str)] =
 
 /// The cargo package of the FMU's shared library, and its `[lib]` name (cargo names the
 /// cdylib after it: `libaerobot.so`, `aerobot.dll`).
-pub const PACKAGE: &str = "aerobot";
+pub const PACKAGE: &str = "aerobot-fmu";
 pub const CRATE_NAME: &str = "aerobot";
 
 /// Where the model documentation lives: `docs/model.md`, then the section files

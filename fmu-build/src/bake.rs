@@ -3,11 +3,11 @@
 //! `resources/shape-table.bin`; the binary loads it at instantiation and uses it when an
 //! instance's geometry, films and design range are the preset's.
 
-use aerobot_model::shape::ShapeModel;
-use aerobot_model::simulation::shape_table_for;
+use aerobot_physics::shape::ShapeModel;
+use aerobot_physics::simulation::shape_table_for;
 use aerobot_variables::parse_preset;
 
-pub use aerobot_model::design_range::SHAPE_TABLE_FILE;
+pub use aerobot_physics::design_range::SHAPE_TABLE_FILE;
 
 /// The serialized shape table of the preset `preset_text`, for the range its
 /// `Simulation::new` chooses (the design range): versioned and hash-checked

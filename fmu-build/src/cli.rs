@@ -174,7 +174,7 @@ pub fn package_preset_text(
     // The site's environment as the FMU builds it at initialization (either source: with
     // `environment = inputs` it is the clock of local_solar_time), so a bad string such as
     // start_utc fails here, naming it, not in a partner's master.
-    aerobot_environment::Environment::new(&aerobot_environment::Params::of_aerobot(&parsed.values.params))
+    environment_physics::Environment::new(&environment_physics::Params::of_aerobot(&parsed.values.params))
         .map_err(|e| format!("{source}: {e}"))?;
     let mut sections = sections.to_vec();
     for doc in &parsed.documentation {
@@ -211,7 +211,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 .map_err(|e| format!("{}: {e}", p.display()))?,
             None => aerobot_variables::Preset {
                 name: "Nevada prototype".into(),
-                description: "The model defaults (aerobot_model::Params::nevada(), Inputs::default())".into(),
+                description: "The model defaults (aerobot_physics::Params::nevada(), Inputs::default())"
+                    .into(),
                 default_experiment: None,
                 documentation: Vec::new(),
                 values: Default::default(),

@@ -4,13 +4,13 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use aerobot_controller::Values;
+use controller_physics::Values;
 
 use crate::docs::index_html;
 use crate::package::FmuContents;
 
 /// The cargo package of the controller's shared library and its `[lib]` name.
-pub const PACKAGE: &str = "controller";
+pub const PACKAGE: &str = "controller-fmu";
 pub const CRATE_NAME: &str = "controller";
 
 /// The file name in `<target>/fmu/`.

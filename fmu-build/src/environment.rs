@@ -127,7 +127,7 @@ mod tests {
         let root = crate::cli::repository_root();
         let text = std::fs::read_to_string(root.join("presets/environment-venus.toml")).unwrap();
         let p = parse_preset(&text).unwrap();
-        assert_eq!((p.values.params.planet, p.values.params.t_offset), (aerobot_model::Planet::Venus, 0.0));
+        assert_eq!((p.values.params.planet, p.values.params.t_offset), (aerobot_physics::Planet::Venus, 0.0));
         assert_eq!(p.values.inputs.z, 55_000.0);
         let d = design_point(&p, &text);
         assert!(d.differences.iter().any(|(n, here, _)| n == "planet" && here.starts_with("Venus")));

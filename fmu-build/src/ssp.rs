@@ -435,9 +435,9 @@ pub const FLIGHTS: &[Flight] = &[
     },
 ];
 
-fn controller_component(fmu_dir: &Path, flight: &Flight, aerobot: &aerobot_model::Params) -> Component {
+fn controller_component(fmu_dir: &Path, flight: &Flight, aerobot: &aerobot_physics::Params) -> Component {
     // The limits are the aerobot design's own (its preset), not retyped here.
-    let limits = aerobot_controller::Params::for_aerobot(aerobot);
+    let limits = controller_physics::Params::for_aerobot(aerobot);
     Component {
         name: "controller",
         fmu: fmu_dir.join(crate::controller::FMU_FILE),
@@ -537,17 +537,17 @@ pub fn closed_loop_system(
 /// time 0).
 fn release_binding(
     flight: &Flight,
-    p: &aerobot_model::Params,
+    p: &aerobot_physics::Params,
 ) -> Result<Vec<(&'static str, ParamValue)>, String> {
     if flight.release_after == 0.0 {
         return Ok(Vec::new());
     }
-    if p.planet != aerobot_model::Planet::Earth {
+    if p.planet != aerobot_physics::Planet::Earth {
         return Err(format!("{}: a release after time 0 is a start_utc, which only Earth has", flight.name));
     }
-    let start = aerobot_environment::time::parse_iso8601(&p.start_utc)
+    let start = environment_physics::time::parse_iso8601(&p.start_utc)
         .map_err(|e| format!("{}: start_utc {:?}: {e}", flight.preset, p.start_utc))?;
-    let release = aerobot_environment::time::format_iso8601(start.plus_seconds(flight.release_after));
+    let release = environment_physics::time::format_iso8601(start.plus_seconds(flight.release_after));
     Ok(vec![("start_utc", ParamValue::String(release))])
 }
 
@@ -555,7 +555,7 @@ fn release_binding(
 /// inputs and the atmosphere from its `*_in` inputs, as start values.
 pub fn coupled_preset(root: &Path, flight: &Flight) -> Result<String, String> {
     let mut preset = read_preset(root, flight)?;
-    preset.values.params.environment = aerobot_model::EnvironmentSource::Inputs;
+    preset.values.params.environment = aerobot_physics::EnvironmentSource::Inputs;
     preset.values.params.external_atmosphere = true;
     preset.name = format!("{}, coupled to an environment FMU", preset.name);
     preset.description = format!(

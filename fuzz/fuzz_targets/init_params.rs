@@ -13,7 +13,7 @@
 //!   to illegal values (NaN, infinite, outside the declared range);
 //! - the launch parameters the design range spans (`z0`, `m_payload`, `m_fittings`,
 //!   `free_lift0`, `dP_SP0`) take legal values inside the span
-//!   (`aerobot_model::design_range::DesignRange`) or illegal ones;
+//!   (`aerobot_physics::design_range::DesignRange`) or illegal ones;
 //!
 //! and every illegal value of a parameter must be refused by its fmi2SetReal at once
 //! (fmi2Error, before any table work). Every other parameter and input takes any value. With
@@ -25,7 +25,7 @@
 #![no_main]
 
 use aerobot_fuzz::*;
-use aerobot_model::design_range::DesignRange;
+use aerobot_physics::design_range::DesignRange;
 use aerobot_variables as table;
 use arbitrary::{Arbitrary, Unstructured};
 use fmi2::model_description::{Causality, VarType};
@@ -75,7 +75,7 @@ fn design_span(name: &str, d: &DesignRange) -> Option<[f64; 2]> {
     })
 }
 
-type Var = fmi2::model_description::Entry<aerobot_model::ModelValues>;
+type Var = fmi2::model_description::Entry<aerobot_physics::ModelValues>;
 
 /// How a parameter is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]

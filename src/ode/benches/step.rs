@@ -2,7 +2,7 @@
 //! step with the RHS call counted, to separate integrator overhead from RHS cost.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dopri::Dopri5;
+use ode::Dopri5;
 use std::convert::Infallible;
 use std::hint::black_box;
 

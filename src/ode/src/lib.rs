@@ -41,7 +41,7 @@
 //! first evaluation after `new`/`restart`) is returned at once.
 //!
 //! ```
-//! use dopri::{Dopri5, IntegratorError};
+//! use ode::{Dopri5, IntegratorError};
 //!
 //! // y'' = -y, y(0) = 1, y'(0) = 0.
 //! let mut f = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| -> Result<(), String> {

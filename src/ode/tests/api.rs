@@ -1,6 +1,6 @@
 //! Stepping contract: exact landing, restart, cut/event location, error paths, counters.
 
-use dopri::{Dopri5, IntegratorError, Options};
+use ode::{Dopri5, IntegratorError, Options};
 use std::convert::Infallible;
 
 type Res = Result<(), Infallible>;
@@ -521,7 +521,7 @@ fn error_type_implements_std_error() {
     assert_eq!(boxed.to_string(), "right-hand side failed at t = 1.5: negative mass");
     assert!(boxed.source().is_none());
     let e: IntegratorError<String> =
-        dopri::InvalidInput { name: "t_max", index: None, value: -1.0, requirement: "r" }.into();
+        ode::InvalidInput { name: "t_max", index: None, value: -1.0, requirement: "r" }.into();
     let dynerr: &dyn std::error::Error = &e;
     assert_eq!(dynerr.source().unwrap().to_string(), "invalid t_max = -1: r");
     assert_eq!(e.to_string(), "invalid t_max = -1: r");

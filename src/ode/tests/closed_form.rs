@@ -1,6 +1,6 @@
 //! Accuracy against closed-form solutions, convergence order, dense output.
 
-use dopri::{Dopri5, Options};
+use ode::{Dopri5, Options};
 use std::convert::Infallible;
 
 type Res = Result<(), Infallible>;

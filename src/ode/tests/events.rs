@@ -1,7 +1,7 @@
 //! Event location on the dense output (`Dopri5::locate_event`): roots of signed event
 //! functions against closed forms, the earliest of several, ties, errors, no event.
 
-use dopri::{Dopri5, Event};
+use ode::{Dopri5, Event};
 use std::convert::Infallible;
 use std::f64::consts::FRAC_PI_2;
 

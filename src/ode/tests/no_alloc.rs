@@ -1,7 +1,7 @@
 //! No heap allocation in any integrator call: a counting global allocator observes this
 //! thread while the integrator runs (including error paths).
 
-use dopri::{Dopri5, IntegratorError, Options};
+use ode::{Dopri5, IntegratorError, Options};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

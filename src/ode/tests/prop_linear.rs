@@ -1,6 +1,6 @@
 //! Property test: random linear systems y' = A y against the matrix exponential.
 
-use dopri::Dopri5;
+use ode::Dopri5;
 use proptest::prelude::*;
 use std::convert::Infallible;
 

@@ -2,7 +2,7 @@
 //! stepped values are used (Sparse output; its last value is at x_end), never its dense
 //! output.
 
-use dopri::Dopri5;
+use ode::Dopri5;
 use ode_solvers::{Dop853, OutputType, SVector, System};
 use std::convert::Infallible;
 
@@ -170,7 +170,7 @@ fn step_sequence_matches_ode_solvers_dopri5_port() {
             OutputType::Sparse,
         );
         let stats = s.integrate().unwrap();
-        let mut o = dopri::Options::scalar(rtol, rtol);
+        let mut o = ode::Options::scalar(rtol, rtol);
         o.h_max = t_end;
         let mut d = Dopri5::with_options(0.0, y0, o);
         let mut times = vec![0.0];

@@ -1,6 +1,6 @@
 //! Serialisation round trip (JSON and a binary format) and bit-identical continuation.
 
-use dopri::{Dopri5, Options};
+use ode::{Dopri5, Options};
 use std::convert::Infallible;
 
 type Res = Result<(), Infallible>;

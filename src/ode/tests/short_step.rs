@@ -3,7 +3,7 @@
 //! of its method, is refused with the state untouched when its estimate exceeds the
 //! tolerance, and keeps the step size.
 
-use dopri::{Dopri5, ShortMethod};
+use ode::{Dopri5, ShortMethod};
 use std::convert::Infallible;
 
 type Res = Result<(), Infallible>;

@@ -3,21 +3,21 @@
 //! The binary's `fmi2Get*`/`fmi2Set*` dispatch, `modelDescription.xml`, the variable table
 //! of `documentation/index.html` and the tests all read [`table`]. Start values are not
 //! written here: they are read through each entry's accessor from a [`ModelValues`] (the
-//! defaults of `aerobot_model::vars`, or a design-point preset), so every default lives
+//! defaults of `aerobot_physics::vars`, or a design-point preset), so every default lives
 //! once, in `vars.rs`.
 //!
 //! Value references are explicit and never reused: inputs 1-99, parameters 100-199,
 //! outputs 200-299 (Boolean flags 280-289). A new variable takes a free number in its
 //! block; no other variable is renumbered.
 
-use aerobot_model::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ShapeRegime, ThermalInit};
+use aerobot_physics::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ShapeRegime, ThermalInit};
 use model_description::{boolean, enumeration, real};
 use model_description::{
     Access, Causality, DefaultExperiment, Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription,
     Value, Variability,
 };
 
-pub use aerobot_model::preset::{ExperimentOverride, Preset};
+pub use aerobot_physics::preset::{ExperimentOverride, Preset};
 
 /// The enumeration type names used by the table (`declaredType`).
 pub const PLANET_TYPE: &str = "Planet";
@@ -473,7 +473,7 @@ pub fn guid(values: &ModelValues) -> String {
 }
 
 // --- design-point presets -------------------------------------------------------------
-// The format is `aerobot_model::preset`; what this crate adds is the table's checks.
+// The format is `aerobot_physics::preset`; what this crate adds is the table's checks.
 
 /// Checks every settable Real of `values` against the table (finite, within min/max).
 /// The message names the FMU variable and the preset key.

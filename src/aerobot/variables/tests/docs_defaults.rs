@@ -12,7 +12,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use aerobot_model::ModelValues;
+use aerobot_physics::ModelValues;
 use aerobot_variables::{enumerations, load_preset, table};
 use model_description::{Causality, Entry, Value};
 

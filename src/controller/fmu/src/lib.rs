@@ -1,7 +1,7 @@
 //! # controller: the aerobot's altitude hold behind the generic FMI 2.0 layer
 //!
 //! The FMU's shared library (`controller.so`). No control logic and no C here: the law is
-//! `aerobot-controller`, the C ABI and the FMI state machine are `fmi2`, the variables are
+//! `controller-physics`, the C ABI and the FMI state machine are `fmi2`, the variables are
 //! the table of `controller-variables`. This crate binds them:
 //!
 //! - the outputs are a direct function of the inputs at the current time and of the state
@@ -18,7 +18,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use aerobot_controller::{Controller, Values};
+use controller_physics::{Controller, Values};
 use controller_variables as table;
 use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetOutcome, Step, StepOutcome};
 use model_description::{Causality, Entry, LogCategory, Value, Variable, VrIndex};

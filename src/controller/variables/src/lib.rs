@@ -2,11 +2,11 @@
 //! binary's dispatch, `modelDescription.xml`, `documentation/index.html` and the tests
 //! (the aerobot's pattern, docs/architecture.md). Start values are read through each
 //! entry's accessor from a [`Values`], so every default lives once, in the control law's
-//! crate (`aerobot_controller::Params::for_aerobot`: the aerobot's own limits).
+//! crate (`controller_physics::Params::for_aerobot`: the aerobot's own limits).
 //!
 //! Value references: inputs 1-99, parameters 100-199, outputs 200-299.
 
-use aerobot_controller::Values;
+use controller_physics::Values;
 use model_description::real;
 use model_description::{
     Access, Causality, DefaultExperiment, Entry, Feedthrough, LogCategory, ModelDescription, Variability,

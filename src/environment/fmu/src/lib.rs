@@ -1,7 +1,7 @@
 //! # environment: the aerobot's physical environment behind the generic FMI 2.0 layer
 //!
 //! This crate is `environment.fmu`'s shared library. It holds no physics and no C: the
-//! physics is `aerobot-environment`, the C ABI and the FMI state machine are `fmi2`, and
+//! physics is `environment-physics`, the C ABI and the FMI state machine are `fmi2`, and
 //! the variables are the table of `environment-variables`. What is left is the binding:
 //!
 //! - start values: `Params::nevada()` at the aerobot's Nevada release point, or the preset
@@ -21,8 +21,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use aerobot_environment::{EnvError, Environment};
-use aerobot_model::Planet;
+use aerobot_physics::Planet;
+use environment_physics::{EnvError, Environment};
 use environment_variables::{
     self as table, EnvValues, Outputs, Position, Preset, LOG_EVENTS, MODEL_LOG_CATEGORIES,
 };

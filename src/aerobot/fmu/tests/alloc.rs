@@ -1,0 +1,110 @@
+//! doStep, fmi2SetReal and fmi2GetReal of the aerobot allocate nothing (docs/requirements.md
+//! section 7), in cruise, with the inputs held and with an input changed before every step,
+//! for both environment sources: a counting global allocator around the C ABI calls.
+
+#[path = "../../../fmi2/tests/common/mod.rs"]
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ptr::null;
+
+use aerobot::*;
+use fmi2::ffi::*;
+use fmi2::Fmi2Model;
+
+struct Counting;
+
+thread_local! {
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        COUNT.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        COUNT.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc_zeroed(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        COUNT.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = COUNT.with(|c| c.get());
+    let r = f();
+    (COUNT.with(|c| c.get()) - before, r)
+}
+
+const ENVIRONMENT: fmi2ValueReference = 104;
+const VENT_CMD: fmi2ValueReference = 2;
+const E_IR_DOWN: fmi2ValueReference = 6;
+/// z, v_z, T_ZP, T_SP, m_ZP, m_SP, P_atm, T_atm, free_lift, F_drag_z.
+const OUTPUTS: [fmi2ValueReference; 10] = [200, 201, 214, 215, 220, 221, 230, 231, 240, 242];
+
+/// Counts the allocations of `steps` cruise steps (after an hour of 1 s steps) of the
+/// aerobot with `environment` (1 builtin, 2 inputs), each a doStep then a getReal of 10
+/// outputs, with `changing` the input (E_ir_down, or vent_cmd with the built-in
+/// environment, which does not read the flux inputs) set to a new value before every step.
+fn count(environment: i32, changing: bool, steps: usize) -> usize {
+    let cap = Box::<common::Capture>::default();
+    let cb = common::callbacks(&*cap);
+    let guid = Aerobot::guid(None).expect("the library's GUID");
+    let (n, g) = (common::cstr("alloc"), common::cstr(&guid));
+    unsafe {
+        let c = fmi2Instantiate(n.as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &cb, 0, 0);
+        assert!(!c.is_null(), "{:?}", cap.messages());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2SetInteger(c, &ENVIRONMENT, 1, &environment), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        let mut t = 0.0;
+        for _ in 0..3600 {
+            // fmi2OK also where an envelope passes its rating in the climb (a flag and a
+            // warning-level message, not a fault of the step).
+            assert_eq!(fmi2DoStep(c, t, 1.0, fmi2True), fmi2OK, "{:?}", cap.messages());
+            t += 1.0;
+        }
+        let (vr, base) = if environment == 2 { (E_IR_DOWN, 370.0) } else { (VENT_CMD, 0.0) };
+        let mut out = [0.0; 10];
+        let (count, ok) = allocations(|| {
+            let mut ok = true;
+            for i in 0..steps {
+                if changing {
+                    let u = if i.is_multiple_of(2) { base * 1.001 + 1e-3 } else { base };
+                    ok &= fmi2SetReal(c, &vr, 1, &u) == fmi2OK;
+                }
+                ok &= fmi2DoStep(c, t, 1.0, fmi2True) == fmi2OK;
+                t += 1.0;
+                ok &= fmi2GetReal(c, OUTPUTS.as_ptr(), OUTPUTS.len(), out.as_mut_ptr()) == fmi2OK;
+            }
+            ok
+        });
+        assert!(ok, "{:?}", cap.messages());
+        assert!(out.iter().all(|v| v.is_finite()) && out[0] > 1300.0, "{out:?}");
+        fmi2FreeInstance(c);
+        count
+    }
+}
+
+#[test]
+fn cruise_steps_with_held_inputs_do_not_allocate() {
+    assert_eq!(count(2, false, 1000), 0, "environment = inputs");
+    assert_eq!(count(1, false, 1000), 0, "environment = builtin");
+}
+
+#[test]
+fn cruise_steps_with_an_input_changing_every_step_do_not_allocate() {
+    assert_eq!(count(2, true, 1000), 0, "environment = inputs, E_ir_down changing");
+    assert_eq!(count(1, true, 1000), 0, "environment = builtin, vent_cmd changing");
+}
