@@ -174,7 +174,7 @@ pub fn package_preset_text(
     // The site's environment as the FMU builds it at initialization (either source: with
     // `environment = inputs` it is the clock of local_solar_time), so a bad string such as
     // start_utc fails here, naming it, not in a partner's master.
-    environment_physics::Environment::new(&environment_physics::Params::of_aerobot(&parsed.values.params))
+    environment_physics::Environment::new(&parsed.values.params.site)
         .map_err(|e| format!("{source}: {e}"))?;
     let mut sections = sections.to_vec();
     for doc in &parsed.documentation {

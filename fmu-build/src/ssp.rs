@@ -519,7 +519,7 @@ pub fn closed_loop_system(
                 // The environment's temperature offset and ground are the aerobot design's
                 // (its preset): one declaration. Its planet is the FMU's own (checked).
                 bindings: [
-                    vec![("T_offset", ParamValue::Real(p.t_offset)), ("z_ground", ParamValue::Real(p.z_ground))],
+                    vec![("T_offset", ParamValue::Real(p.site.t_offset)), ("z_ground", ParamValue::Real(p.site.z_ground))],
                     release,
                 ]
                 .concat(),
@@ -542,11 +542,11 @@ fn release_binding(
     if flight.release_after == 0.0 {
         return Ok(Vec::new());
     }
-    if p.planet != aerobot_physics::Planet::Earth {
+    if p.site.planet != aerobot_physics::Planet::Earth {
         return Err(format!("{}: a release after time 0 is a start_utc, which only Earth has", flight.name));
     }
-    let start = environment_physics::time::parse_iso8601(&p.start_utc)
-        .map_err(|e| format!("{}: start_utc {:?}: {e}", flight.preset, p.start_utc))?;
+    let start = environment_physics::time::parse_iso8601(&p.site.start_utc)
+        .map_err(|e| format!("{}: start_utc {:?}: {e}", flight.preset, p.site.start_utc))?;
     let release = environment_physics::time::format_iso8601(start.plus_seconds(flight.release_after));
     Ok(vec![("start_utc", ParamValue::String(release))])
 }

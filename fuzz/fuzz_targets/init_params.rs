@@ -118,7 +118,7 @@ fn settable(p: Preset) -> &'static [(usize, Draw)] {
     static VENUS: std::sync::OnceLock<Vec<(usize, Draw)>> = std::sync::OnceLock::new();
     let cell = if p == Preset::Venus { &VENUS } else { &NEVADA };
     cell.get_or_init(|| {
-        let planet = table::parse_preset(p.toml()).expect("the preset loads").values.params.planet;
+        let planet = table::parse_preset(p.toml()).expect("the preset loads").values.params.site.planet;
         let range = DesignRange::of(planet);
         table::table()
             .iter()

@@ -129,8 +129,7 @@ struct SavedAerobotState {
 
 /// The environment of `p`'s site (an error names the parameter and its value).
 fn site_environment(p: &Params) -> Result<Arc<dyn EnvironmentModel>, String> {
-    let env = environment_physics::Environment::new(&environment_physics::Params::of_aerobot(p))
-        .map_err(|e| e.to_string())?;
+    let env = environment_physics::Environment::new(&p.site).map_err(|e| e.to_string())?;
     Ok(Arc::new(env))
 }
 

@@ -27,7 +27,7 @@ use std::sync::{Arc, OnceLock};
 use aerobot_physics::simulation::{Simulation, DEFAULT_SHORT_METHOD};
 use aerobot_physics::{EnvironmentModel, Inputs, Params};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use environment_physics::{Environment, Params as EnvParams};
+use environment_physics::Environment;
 
 struct Counting;
 
@@ -77,8 +77,7 @@ fn cruise_builtin() -> &'static Simulation {
     static SIM: OnceLock<Simulation> = OnceLock::new();
     SIM.get_or_init(|| {
         let p = Params::nevada();
-        let env: Arc<dyn EnvironmentModel> =
-            Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).expect("Nevada environment"));
+        let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&p.site).expect("Nevada environment"));
         let inputs = Inputs::default();
         let mut sim = Simulation::with_environment(&p, &inputs, 0.0, Some(env)).expect("Nevada initializes");
         for k in 1..=CRUISE_AFTER as usize {
@@ -355,7 +354,7 @@ fn new(c: &mut Criterion) {
         b.iter(|| black_box(Simulation::new(&air, &inputs, 0.0).unwrap()))
     });
     let env: Arc<dyn EnvironmentModel> =
-        Arc::new(Environment::new(&EnvParams::of_aerobot(&nevada)).expect("Nevada environment"));
+        Arc::new(Environment::new(&nevada.site).expect("Nevada environment"));
     g.bench_function("Nevada, built-in environment", |b| {
         b.iter(|| {
             black_box(Simulation::with_environment(&nevada, &inputs, 0.0, Some(Arc::clone(&env))).unwrap())

@@ -21,7 +21,7 @@ use std::time::Instant;
 use aerobot_physics::integrator::ShortMethod;
 use aerobot_physics::simulation::Simulation;
 use aerobot_physics::{EnvironmentModel, Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use environment_physics::Environment;
 
 const STEPS: usize = 7200;
 const Z: usize = 0;
@@ -56,9 +56,7 @@ fn fly(case: Case, rtol: f64, short: Option<ShortMethod>) -> Run {
     p.rtol = rtol;
     let base = Inputs::default();
     let env: Option<Arc<dyn EnvironmentModel>> = match case {
-        Case::BuiltinHeld => {
-            Some(Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).expect("Nevada environment")))
-        }
+        Case::BuiltinHeld => Some(Arc::new(Environment::new(&p.site).expect("Nevada environment"))),
         _ => None,
     };
     let mut sim = Simulation::with_environment(&p, &base, 0.0, env).expect("Nevada initializes");

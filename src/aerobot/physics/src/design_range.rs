@@ -98,7 +98,7 @@ pub fn shape_range(p: &Params, atmosphere: &Atmosphere) -> Option<ShapeRange> {
         return None;
     }
     let mut out: Option<ShapeRange> = None;
-    for c in DesignRange::of(p.planet).corners(p) {
+    for c in DesignRange::of(p.site.planet).corners(p) {
         // the corners at the air's temperature: the design range is the same whichever
         // launch state a run asks for (the margins below cover the equilibrium launches; a
         // run that still needs more is checked against it by Simulation::new and builds its

@@ -12,8 +12,8 @@
 
 use crate::vars::ExternalConvection;
 
-/// Stefan-Boltzmann constant [W/(m2 K4)] (CODATA 2018, exact in the SI).
-pub const SIGMA: f64 = 5.670_374_419e-8;
+/// Stefan-Boltzmann constant [W/(m2 K4)] (crate `planet`).
+pub use planet::SIGMA;
 
 /// Reynolds number of the paper's laminar-turbulent switch in Eq. 25.
 pub const RE_CRITICAL: f64 = 5.38e5;

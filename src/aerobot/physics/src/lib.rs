@@ -7,8 +7,8 @@
 //! Module map (paper equations in brackets):
 //! - [`vars`]: parameters, inputs, outputs (the model half of the FMU contract)
 //! - [`preset`]: the design-point preset format (TOML of [`Params`] and [`Inputs`])
-//! - [`atmosphere`], [`gas`]: US 1976 / VIRA / external atmospheres, planet constants,
-//!   gas properties (Section III.C)
+//! - [`atmosphere`], [`gas`] (crate `planet`): US 1976 / VIRA / external atmospheres,
+//!   planet constants, gas properties (Section III.C)
 //! - [`shape`] (crate `aerobot-shape`): inflated sphere-cone-sphere geometry and the balloon-in-balloon shape BVP
 //!   [Eqs. 6-8, appendix]
 //! - [`integrator`] (crate `ode`): adaptive Dormand-Prince 5(4) with dense output
@@ -43,13 +43,11 @@
 
 #![forbid(unsafe_code)]
 
-pub mod atmosphere;
 pub mod design_range;
 pub mod dynamics;
 pub mod environment;
 pub mod errors;
 pub(crate) mod free_lift;
-pub mod gas;
 pub mod heat;
 pub mod preset;
 pub mod simulation;
@@ -61,8 +59,11 @@ pub mod vars;
 pub use aerobot_shape as shape;
 /// The integrator lives in its own crate (`src/ode`).
 pub use ode as integrator;
+/// The planets, gases and atmospheres the model shares with its environment (crate `planet`).
+pub use planet::{atmosphere, gas};
 
-pub use environment::EnvironmentModel;
+pub use environment::{EnvironmentModel, Sample, WriteInputs};
+pub use planet::Site;
 pub use vars::{
     EnvironmentSource, ExternalConvection, Inputs, ModelValues, Outputs, Params, Planet, ShapeRegime,
     ThermalInit,

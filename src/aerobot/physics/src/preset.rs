@@ -50,10 +50,43 @@ struct PresetMeta {
 struct PresetFile {
     #[serde(default)]
     preset: PresetMeta,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "params_with_site_beside")]
     params: Params,
     #[serde(default)]
     inputs: Inputs,
+}
+
+/// The site's keys as they stand in `[params]`: beside the other parameters, not in a table
+/// of their own (`Params::site`).
+fn site_keys() -> Vec<String> {
+    match toml::Value::try_from(crate::Site::default()) {
+        Ok(toml::Value::Table(t)) => t.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// `[params]` with the site's keys gathered into `site`, as [`Params`] holds them.
+fn params_with_site_beside<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Params, D::Error> {
+    let mut table = toml::Table::deserialize(d)?;
+    let mut site = toml::Table::new();
+    for key in site_keys() {
+        if let Some(v) = table.remove(&key) {
+            site.insert(key, v);
+        }
+    }
+    if !site.is_empty() {
+        table.insert("site".into(), toml::Value::Table(site));
+    }
+    Params::deserialize(table).map_err(serde::de::Error::custom)
+}
+
+/// [`Params`] as `[params]` writes it: the site's fields beside the others.
+fn params_table(params: &Params) -> Result<toml::Table, String> {
+    let mut table = toml::Table::try_from(params).map_err(|e| e.to_string())?;
+    if let Some(toml::Value::Table(site)) = table.remove("site") {
+        table.extend(site);
+    }
+    Ok(table)
 }
 
 /// What the parser's "unknown field `x`, expected ..." most likely means: a `[params]` or
@@ -61,19 +94,23 @@ struct PresetFile {
 /// closest of the expected ones).
 fn unknown_key_hint(message: &str) -> Option<String> {
     let key = message.split("unknown field `").nth(1)?.split('`').next()?;
-    let expected: Vec<&str> = message.split("expected").nth(1)?.split('`').skip(1).step_by(2).collect();
+    let mut expected: Vec<String> =
+        message.split("expected").nth(1)?.split('`').skip(1).step_by(2).map(str::to_string).collect();
+    if expected.iter().any(|e| e == "site") {
+        expected.extend(site_keys());
+    }
     let keys_of =
         |v: toml::Value| v.as_table().map(|t| t.keys().cloned().collect::<Vec<_>>()).unwrap_or_default();
     for (table, keys) in [
-        ("params", keys_of(toml::Value::try_from(Params::default()).ok()?)),
+        ("params", params_table(&Params::default()).ok()?.keys().cloned().collect()),
         ("inputs", keys_of(toml::Value::try_from(Inputs::default()).ok()?)),
     ] {
-        if keys.iter().any(|k| k == key) && !expected.contains(&key) {
+        if keys.iter().any(|k| k == key) && !expected.iter().any(|e| e == key) {
             return Some(format!("`{key}` is a [{table}] key: is the [{table}] header missing above it?"));
         }
     }
     let (best, score) =
-        expected.iter().map(|e| (*e, strsim::jaro_winkler(key, e))).max_by(|a, b| a.1.total_cmp(&b.1))?;
+        expected.iter().map(|e| (e, strsim::jaro_winkler(key, e))).max_by(|a, b| a.1.total_cmp(&b.1))?;
     (score > 0.85).then(|| format!("did you mean `{best}`?"))
 }
 
@@ -133,7 +170,7 @@ impl Preset {
         #[derive(Serialize)]
         struct File<'a> {
             preset: Meta<'a>,
-            params: &'a Params,
+            params: toml::Table,
             inputs: &'a Inputs,
         }
         let file = File {
@@ -143,7 +180,8 @@ impl Preset {
                 default_experiment: self.default_experiment,
                 documentation: &self.documentation,
             },
-            params: &self.values.params,
+            params: params_table(&self.values.params)
+                .map_err(|e| format!("preset: cannot write TOML: {e}"))?,
             inputs: &self.values.inputs,
         };
         toml::to_string(&file).map_err(|e| format!("preset: cannot write TOML: {e}"))
@@ -163,10 +201,29 @@ mod tests {
         // A misspelt key: the closest known one.
         let e = Preset::from_toml("[params]\nalpha_zpp = 0.1\n").unwrap_err();
         assert!(e.contains("did you mean `alpha_zp`?"), "{e}");
+        let e = Preset::from_toml("[params]\nz_groud = 1300.0\n").unwrap_err();
+        assert!(e.contains("did you mean `z_ground`?"), "{e}");
         let e = Preset::from_toml("[inputs]\npump_cmdd = 1.0\n").unwrap_err();
         assert!(e.contains("did you mean `pump_cmd`?"), "{e}");
         // Nothing close: no guess.
         let e = Preset::from_toml("[params]\nqqqqqq = 1.0\n").unwrap_err();
         assert!(!e.contains("did you mean") && !e.contains("header missing"), "{e}");
+        // A site key of the wrong type is named.
+        let e = Preset::from_toml("[params]\nz_ground = \"high\"\n").unwrap_err();
+        assert!(e.contains("z_ground") && e.contains("high"), "{e}");
+    }
+
+    #[test]
+    fn the_site_stands_beside_the_other_parameters() {
+        let p =
+            Preset::from_toml("[params]\nz_ground = 1600.0\nplanet = \"venus\"\nalpha_zp = 0.1\n").unwrap();
+        let params = &p.values.params;
+        assert_eq!(
+            (params.site.z_ground, params.site.planet, params.alpha_zp),
+            (1600.0, crate::Planet::Venus, 0.1)
+        );
+        let text = p.to_toml().unwrap();
+        assert!(text.contains("\nz_ground = 1600.0\n") && !text.contains("site"), "{text}");
+        assert_eq!(Preset::from_toml(&text).unwrap().values, p.values);
     }
 }

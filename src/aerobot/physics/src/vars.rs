@@ -8,13 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Which planet's built-in atmosphere and constants to use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Planet {
-    Earth = 1,
-    Venus = 2,
-}
+pub use planet::{Planet, Site};
 
 /// External (atmosphere to envelope) convection relation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -95,51 +89,14 @@ impl ShapeRegime {
 #[serde(default, deny_unknown_fields)]
 pub struct Params {
     // --- environment -------------------------------------------------------------------
-    pub planet: Planet,
+    /// The site: planet, `T_offset`, ground, air of the day, wind, the start in time and
+    /// the release longitude `lon0` ([`Site`]; in a preset and as FMU variables its fields
+    /// stand beside the others, `[params] z_ground = 1300.0`).
+    pub site: Site,
     /// Use `P_atm_in`/`T_atm_in` instead of the built-in atmosphere.
     pub external_atmosphere: bool,
-    /// Temperature offset added to the built-in atmosphere [K] (paper Table 1: +20 K).
-    pub t_offset: f64,
-    /// Ground elevation [m] (Black Rock desert launch elevation 1.3 km, paper Section II.C).
-    pub z_ground: f64,
     /// Source of the sun, flux and wind inputs (default: the built-in environment).
     pub environment: EnvironmentSource,
-    /// UTC date and time at time 0, ISO 8601 (Earth; Flight 2: sunrise at Black Rock on
-    /// 16 July 2022, 05:45 PDT = 12:45 UTC).
-    pub start_utc: String,
-    /// Local solar time at `lon0` at time 0 [h] (Venus; the paper's flight enters at local
-    /// sunset, 18 h).
-    pub local_solar_time0: f64,
-    /// The built-in environment's ground and air (Earth) and wind (Venus) parameters;
-    /// sources in docs/environment.md, "Parameters".
-    /// Ground shortwave albedo (Black Rock playa).
-    pub ground_albedo: f64,
-    /// Ground infrared emissivity.
-    pub ground_emissivity: f64,
-    /// Daily maximum (at `ground_peak_time`) and minimum (at sunrise) of the ground skin
-    /// temperature [K].
-    pub t_ground_max: f64,
-    pub t_ground_min: f64,
-    /// Daily maximum and minimum of the screen-level air temperature at the ground [K].
-    pub t_air_max: f64,
-    pub t_air_min: f64,
-    /// Depth of the night and dawn surface inversion [m].
-    pub inversion_depth: f64,
-    /// Local solar time of the warmest ground [h].
-    pub ground_peak_time: f64,
-    /// Dew point of the air at the ground [K].
-    pub t_dew_ground: f64,
-    /// e-folding height of the water vapour pressure [m].
-    pub vapour_scale_height: f64,
-    /// Multiplies the Venus zonal and meridional wind profiles [1].
-    pub wind_scale: f64,
-    /// Earth wind at `wind_z_ref` above the ground [m/s] (east, north; up at every
-    /// height) and its power-law exponent with height (0 = the same wind at every height).
-    pub wind_east_ref: f64,
-    pub wind_north_ref: f64,
-    pub wind_up_ref: f64,
-    pub wind_z_ref: f64,
-    pub wind_shear_exponent: f64,
 
     // --- geometry (paper Section II.A) --------------------------------------------------
     /// SP sphere radius [m] (2.5 m diameter).
@@ -230,10 +187,8 @@ pub struct Params {
     /// by ~1 kPa per 100 m of climb, and the flights reached 2.4-2.8 km ASL below the 14 kPa
     /// proof pressure).
     pub dp_sp0: f64,
-    /// Initial latitude [deg].
+    /// Initial latitude [deg] (the initial longitude is the site's `lon0`).
     pub lat0: f64,
-    /// Initial longitude [deg].
-    pub lon0: f64,
 
     // --- numerics -----------------------------------------------------------------------
     /// Relative tolerance of the internal integrator.
@@ -254,29 +209,11 @@ impl Params {
     /// The Nevada subscale prototype (paper Section II), Flight 2 trim.
     pub fn nevada() -> Self {
         Self {
-            planet: Planet::Earth,
+            // Black Rock, at its longitude (the site's own default is the environment
+            // FMU's reference, 0).
+            site: Site { lon0: -119.06, ..Site::nevada() },
             external_atmosphere: false,
-            t_offset: 20.0,
-            z_ground: 1300.0,
             environment: EnvironmentSource::Builtin,
-            start_utc: "2022-07-16T12:45:00Z".to_string(),
-            local_solar_time0: 18.0,
-            ground_albedo: 0.35,
-            ground_emissivity: 0.95,
-            t_ground_max: 328.0,
-            t_ground_min: 282.3,
-            t_air_max: 306.6,
-            t_air_min: 284.3,
-            inversion_depth: 200.0,
-            ground_peak_time: 13.0,
-            t_dew_ground: 275.0,
-            vapour_scale_height: 2000.0,
-            wind_scale: 1.0,
-            wind_east_ref: 0.0,
-            wind_north_ref: 0.0,
-            wind_up_ref: 0.0,
-            wind_z_ref: 10.0,
-            wind_shear_exponent: 0.0,
             r_sp: 1.25,
             r_zp_top: 2.5,
             r_zp_bottom: 1.25,
@@ -311,7 +248,6 @@ impl Params {
             free_lift0: 0.42,
             dp_sp0: 500.0,
             lat0: 40.87,
-            lon0: -119.06,
             rtol: 1e-6,
             h_max: 60.0,
         }

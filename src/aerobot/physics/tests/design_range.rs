@@ -16,13 +16,17 @@ fn preset(name: &str) -> (Params, Inputs) {
 }
 
 fn variants(p: &Params) -> Vec<Params> {
-    let d = DesignRange::of(p.planet);
+    let d = DesignRange::of(p.site.planet);
     let mid = |s: [f64; 2], f: f64| s[0] + f * (s[1] - s[0]);
     vec![
         Params { m_payload: mid(d.m_payload, 0.9), ..p.clone() },
         Params { m_fittings: mid(d.m_fittings, 0.1), ..p.clone() },
         Params { free_lift0: mid(d.free_lift0, 0.7), ..p.clone() },
-        Params { z0: mid(d.z0, 0.2), z_ground: p.z_ground.min(mid(d.z0, 0.2)), ..p.clone() },
+        Params {
+            z0: mid(d.z0, 0.2),
+            site: aerobot_physics::Site { z_ground: p.site.z_ground.min(mid(d.z0, 0.2)), ..p.site.clone() },
+            ..p.clone()
+        },
         Params { alpha_zp: p.alpha_zp * 1.5, eps_zp: p.eps_zp * 0.8, ..p.clone() },
     ]
 }
@@ -32,7 +36,7 @@ fn runs_inside_the_design_range_share_one_table() {
     for name in ["nevada", "venus"] {
         let (p, i) = preset(name);
         let (_, range) = shape_table_for(&p, &i).unwrap();
-        let atm = aerobot_physics::atmosphere::Atmosphere::built_in(p.planet, p.t_offset);
+        let atm = aerobot_physics::atmosphere::Atmosphere::built_in(p.site.planet, p.site.t_offset);
         assert_eq!(
             Some(&range),
             shape_range(&p, &atm).as_ref(),
@@ -58,7 +62,7 @@ fn runs_at_the_design_range_corners_share_its_table() {
     for name in ["nevada", "venus"] {
         let (p, i) = preset(name);
         let (_, range) = shape_table_for(&p, &i).unwrap();
-        let d = DesignRange::of(p.planet);
+        let d = DesignRange::of(p.site.planet);
         let mut runs = 0;
         for z0 in [d.z0[0], 0.5 * (d.z0[0] + d.z0[1]), d.z0[1]] {
             for m_payload in d.m_payload {
@@ -67,7 +71,10 @@ fn runs_at_the_design_range_corners_share_its_table() {
                         for dp_sp0 in d.dp_sp0 {
                             let q = Params {
                                 z0,
-                                z_ground: p.z_ground.min(z0),
+                                site: aerobot_physics::Site {
+                                    z_ground: p.site.z_ground.min(z0),
+                                    ..p.site.clone()
+                                },
                                 m_payload,
                                 m_fittings,
                                 free_lift0,
@@ -97,7 +104,12 @@ fn a_run_outside_the_design_range_gets_its_own_range() {
     let (p, i) = preset("nevada");
     let (_, range) = shape_table_for(&p, &i).unwrap();
     // 1.3 times the heaviest payload of the design range: its M_net is outside the table's
-    let q = Params { m_payload: 1.3 * DesignRange::of(p.planet).m_payload[1], z0: 0.0, z_ground: 0.0, ..p };
+    let q = Params {
+        m_payload: 1.3 * DesignRange::of(p.site.planet).m_payload[1],
+        z0: 0.0,
+        site: aerobot_physics::Site { z_ground: 0.0, ..p.site.clone() },
+        ..p
+    };
     let (_, r) = shape_table_for(&q, &i).unwrap();
     assert!(r != range && !range.covers(&r), "{r:?} inside {range:?}");
     Simulation::new(&q, &i, 0.0).unwrap();

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use aerobot_physics::simulation::{Simulation, StepError, StepReport};
 use aerobot_physics::{EnvironmentSource, Inputs, Outputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use environment_physics::Environment;
 
 fn preset(name: &str) -> (Params, Inputs) {
     let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -21,7 +21,7 @@ fn preset(name: &str) -> (Params, Inputs) {
 fn simulation(p: &Params, i: &Inputs) -> Simulation {
     let env = match p.environment {
         EnvironmentSource::Builtin => {
-            Some(Arc::new(Environment::new(&EnvParams::of_aerobot(p)).expect("the preset's environment"))
+            Some(Arc::new(Environment::new(&p.site).expect("the preset's environment"))
                 as Arc<dyn aerobot_physics::environment::EnvironmentModel>)
         }
         EnvironmentSource::Inputs => None,

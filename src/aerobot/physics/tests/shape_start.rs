@@ -9,7 +9,7 @@ use std::sync::Arc;
 use aerobot_physics::shape::ShapeLoad;
 use aerobot_physics::simulation::Simulation;
 use aerobot_physics::{EnvironmentSource, Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use environment_physics::Environment;
 
 fn preset(name: &str) -> (Params, Inputs) {
     let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -49,7 +49,7 @@ fn venus_neutral(p: &Params, km: u32, payload: f64, fittings: f64) -> Params {
 fn simulation(p: &Params, i: &Inputs) -> Result<Simulation, aerobot_physics::simulation::ModelError> {
     let env = match p.environment {
         EnvironmentSource::Builtin => {
-            Some(Arc::new(Environment::new(&EnvParams::of_aerobot(p)).expect("the preset's environment"))
+            Some(Arc::new(Environment::new(&p.site).expect("the preset's environment"))
                 as Arc<dyn aerobot_physics::environment::EnvironmentModel>)
         }
         EnvironmentSource::Inputs => None,
@@ -74,7 +74,7 @@ fn venus_starts_neutral_at_52_km() {
 #[test]
 fn nevada_starts_at_sea_level_without_payload_or_fittings() {
     let (mut p, i) = preset("nevada");
-    p.z_ground = 0.0;
+    p.site.z_ground = 0.0;
     p.z0 = 0.0;
     p.m_payload = 0.0;
     p.m_fittings = 0.0;
@@ -97,7 +97,7 @@ fn nevada_starts_every_250_m_from_launch_until_the_zp_is_full() {
     let (p, i) = preset("nevada");
     let mut started = 0;
     for k in 0.. {
-        let q = Params { z0: p.z_ground + 250.0 * k as f64, ..p.clone() };
+        let q = Params { z0: p.site.z_ground + 250.0 * k as f64, ..p.clone() };
         match simulation(&q, &i) {
             Ok(_) => started += 1,
             Err(e) if e.to_string().contains("the envelope holds only") && started > 0 => break,
@@ -105,7 +105,7 @@ fn nevada_starts_every_250_m_from_launch_until_the_zp_is_full() {
         }
         assert!(k < 200, "the ZP never fills");
     }
-    println!("Nevada started at {started} altitudes, 250 m apart, from {} m", p.z_ground);
+    println!("Nevada started at {started} altitudes, 250 m apart, from {} m", p.site.z_ground);
     assert!(started >= 4, "started at {started} altitudes only");
 }
 
@@ -120,12 +120,15 @@ fn a_neutral_start_on_the_ground_with_the_pump_on_rests_there() {
     let (p, i) = preset("nevada");
     let q = Params {
         z0: 0.0,
-        z_ground: 0.0,
+        site: aerobot_physics::Site {
+            z_ground: 0.0,
+            start_utc: "2022-07-16T04:00:00Z".to_string(),
+            ..p.site.clone()
+        },
         free_lift0: 0.0,
         m_payload: 0.9 * p.m_payload,
         m_fittings: 0.9 * p.m_fittings,
         dp_sp0: 2000.0,
-        start_utc: "2022-07-16T04:00:00Z".to_string(),
         ..p.clone()
     };
     let inputs = Inputs { pump_cmd: 1.0, ..i };
@@ -161,12 +164,15 @@ fn nevada_design_range_flights_through_the_night_stay_on_the_papers_shapes() {
                 for pump in [false, true] {
                     let q = Params {
                         z0,
-                        z_ground: p.z_ground.min(z0),
+                        site: aerobot_physics::Site {
+                            z_ground: p.site.z_ground.min(z0),
+                            start_utc: start_utc.to_string(),
+                            ..p.site.clone()
+                        },
                         free_lift0: 0.0,
                         m_payload: scale * p.m_payload,
                         m_fittings: scale * p.m_fittings,
                         dp_sp0,
-                        start_utc: start_utc.to_string(),
                         ..p.clone()
                     };
                     let mut inputs = Inputs { pump_cmd: if pump { 1.0 } else { 0.0 }, ..i };

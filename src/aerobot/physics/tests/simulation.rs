@@ -366,10 +366,10 @@ fn a_heavy_balloon_rests_on_the_ground_and_lifts_off_when_vented() {
     let mut sim = Simulation::new(&p, &night, 0.0).unwrap();
     run(&mut sim, 600.0, 1.0, &night, |s| {
         let o = s.outputs();
-        assert!(o.z >= p.z_ground);
+        assert!(o.z >= p.site.z_ground);
     });
     assert!(sim.outputs().on_ground);
-    assert_eq!(sim.outputs().z, p.z_ground);
+    assert_eq!(sim.outputs().z, p.site.z_ground);
     assert_eq!(sim.outputs().v_z, 0.0);
     assert!(sim.outputs().free_lift < 0.0);
     // Venting SP helium into the ZP adds displaced volume: the balloon lifts off.
@@ -382,7 +382,7 @@ fn a_heavy_balloon_rests_on_the_ground_and_lifts_off_when_vented() {
     });
     println!("lift-off at {lift_off:?} s, z = {:.1} m", sim.outputs().z);
     assert!(lift_off.is_some());
-    assert!(sim.outputs().z > p.z_ground + 10.0);
+    assert!(sim.outputs().z > p.site.z_ground + 10.0);
 }
 
 #[test]
@@ -491,7 +491,11 @@ fn the_external_atmosphere_mode_follows_the_same_flight_as_the_built_in_one() {
     // Nodes at the air's temperature: the equilibrium launch solves on the shape table's
     // node areas, and the external mode has no design range, so its table (the run's own
     // range) interpolates differently in the last digits.
-    let builtin = Params { t_offset: 0.0, thermal_init: ThermalInit::Air, ..Params::default() };
+    let builtin = Params {
+        site: aerobot_physics::Site { t_offset: 0.0, ..Params::default().site },
+        thermal_init: ThermalInit::Air,
+        ..Params::default()
+    };
     let external = Params { external_atmosphere: true, ..builtin.clone() };
     let feed = |z: f64| {
         let a = us1976(z).unwrap();
@@ -528,8 +532,8 @@ fn a_venus_flight_drifts_around_the_planet_on_the_sphere() {
     let mut sim = Simulation::new(&params, &inputs, 0.0).unwrap();
     let radius = aerobot_physics::atmosphere::VENUS.radius;
     let lat0 = params.lat0.to_radians();
-    let mut unwrapped = params.lon0;
-    let mut prev = params.lon0;
+    let mut unwrapped = params.site.lon0;
+    let mut prev = params.site.lon0;
     let days = 9.0;
     run(&mut sim, days * 86400.0, 600.0, &inputs, |s| {
         let o = s.outputs();
@@ -546,7 +550,7 @@ fn a_venus_flight_drifts_around_the_planet_on_the_sphere() {
     let expect = (60.0 * days * 86400.0 / ((radius + o.z) * lat0.cos())).to_degrees();
     println!(
         "Venus: {:.3} circumnavigations in {days} days at z = {:.0} m (expected {:.3}), lat {:.4} deg, v_east {:.3} m/s",
-        (unwrapped - params.lon0) / 360.0,
+        (unwrapped - params.site.lon0) / 360.0,
         o.z,
         expect / 360.0,
         o.lat,
@@ -554,7 +558,7 @@ fn a_venus_flight_drifts_around_the_planet_on_the_sphere() {
     );
     assert!((o.v_east - 60.0).abs() < 1e-3);
     assert!((o.lat - params.lat0).abs() < 1e-9);
-    assert!(unwrapped - params.lon0 > 360.0, "did not circle the planet");
+    assert!(unwrapped - params.site.lon0 > 360.0, "did not circle the planet");
     // The altitude changes a little: compare with the mean radius through the flight.
-    assert!(((unwrapped - params.lon0) - expect).abs() < 0.01 * expect);
+    assert!(((unwrapped - params.site.lon0) - expect).abs() < 0.01 * expect);
 }

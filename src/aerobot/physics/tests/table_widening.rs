@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use aerobot_physics::simulation::{SavedSimulation, Simulation};
 use aerobot_physics::{Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use environment_physics::Environment;
 
 fn venus() -> (Params, Inputs) {
     let path = format!("{}/../../../presets/venus.toml", env!("CARGO_MANIFEST_DIR"));
@@ -16,7 +16,7 @@ fn venus() -> (Params, Inputs) {
 }
 
 fn with_environment(p: &Params, i: &Inputs) -> Simulation {
-    let env = Arc::new(Environment::new(&EnvParams::of_aerobot(p)).expect("the preset's environment"));
+    let env = Arc::new(Environment::new(&p.site).expect("the preset's environment"));
     Simulation::with_environment(p, i, 0.0, Some(env)).expect("the preset starts")
 }
 
@@ -62,7 +62,7 @@ fn a_descent_below_the_design_range_widens_the_shape_table() {
     let saved: SavedSimulation = postcard::from_bytes(&bytes).unwrap();
     let mut restored = saved.restore(None).expect("the widened table rebuilds");
     restored.attach_environment(sim.environment().map(|_| {
-        Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap())
+        Arc::new(Environment::new(&p.site).unwrap())
             as Arc<dyn aerobot_physics::environment::EnvironmentModel>
     }));
     assert_eq!(restored.shape().range(), &after);

@@ -101,7 +101,7 @@ fn an_environment_without_a_steady_state_is_refused_by_name() {
 #[test]
 fn low_density_releases_start_in_their_steady_state() {
     let inputs_at = |z0: f64, base: Params| Params {
-        z_ground: 0.0,
+        site: aerobot_physics::Site { z_ground: 0.0, ..base.site.clone() },
         z0,
         free_lift0: 0.0,
         environment: aerobot_physics::EnvironmentSource::Inputs,

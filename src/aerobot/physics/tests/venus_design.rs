@@ -52,7 +52,7 @@ struct Design {
 
 impl Design {
     fn new(p: Params) -> Self {
-        assert_eq!(p.planet, Planet::Venus, "the Venus preset must fly on Venus");
+        assert_eq!(p.site.planet, Planet::Venus, "the Venus preset must fly on Venus");
         assert!(!p.external_atmosphere, "the design check uses the built-in VIRA atmosphere");
         let geom =
             InflatedGeometry::new(p.r_zp_bottom, p.r_zp_top, p.cone_half_angle).expect("preset geometry");
@@ -60,7 +60,7 @@ impl Design {
         let a_sp = 4.0 * PI * p.r_sp * p.r_sp;
         let a_zp = geom.area();
         let m_dry = p.m_payload + p.m_fittings + p.areal_density_zp * a_zp + p.areal_density_sp * a_sp;
-        let atm = Atmosphere::built_in(p.planet, p.t_offset);
+        let atm = Atmosphere::built_in(p.site.planet, p.site.t_offset);
         let mut d = Design {
             r_he: HELIUM.r_specific,
             r_atm: atm.gas().r_specific,

@@ -149,7 +149,7 @@ fn outputs_and_enums_cannot_be_set_wrongly() {
     let err = planet.set(&mut v, &Value::Integer(3)).unwrap_err();
     assert!(err.contains("planet = 3"), "{err}");
     planet.set(&mut v, &Value::Integer(2)).unwrap();
-    assert_eq!(v.params.planet, aerobot_physics::Planet::Venus);
+    assert_eq!(v.params.site.planet, aerobot_physics::Planet::Venus);
     let pump = aerobot::entry("pump_cmd").unwrap();
     let err = pump.set(&mut v, &Value::Real(1.5)).unwrap_err();
     assert!(err.contains("pump_cmd = 1.5") && err.contains("maximum"), "{err}");
@@ -490,7 +490,7 @@ fn nevada_preset_is_exactly_the_defaults() {
 fn venus_preset_loads() {
     let text = std::fs::read_to_string(preset_path("venus.toml")).unwrap();
     let p = aerobot::parse_preset(&text).unwrap();
-    assert_eq!(p.values.params.planet, aerobot_physics::Planet::Venus);
+    assert_eq!(p.values.params.site.planet, aerobot_physics::Planet::Venus);
     assert_eq!(2.0 * p.values.params.r_zp_top, 12.5);
     assert_eq!(p.values.params.r_zp_bottom, p.values.params.r_sp);
     assert_eq!(p.values.params.m_payload, 100.0);
@@ -501,7 +501,7 @@ fn venus_preset_loads() {
 #[test]
 fn preset_round_trip() {
     let mut v = ModelValues::default();
-    v.params.planet = aerobot_physics::Planet::Venus;
+    v.params.site.planet = aerobot_physics::Planet::Venus;
     v.params.external_convection = aerobot_physics::ExternalConvection::Max;
     v.params.cone_half_angle = 0.1 + 0.2; // not a short decimal
     v.params.rtol = 1e-9;

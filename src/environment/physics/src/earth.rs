@@ -2,7 +2,7 @@
 //!
 //! Every coefficient is listed with its source in docs/environment.md.
 
-use aerobot_physics::heat::SIGMA;
+use planet::SIGMA;
 
 /// Meinel and Meinel (1976) "Applied Solar Energy" beam model: the extraterrestrial
 /// constant they fitted with [W/m2].

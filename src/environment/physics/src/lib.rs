@@ -4,7 +4,7 @@
 //! position (altitude, latitude, longitude) it gives the sun's zenith angle, the solar and
 //! infrared fluxes, the wind, the air's pressure and temperature and the local solar time,
 //! i.e. everything the aerobot model's environment inputs take
-//! (`aerobot_physics::Inputs`). Plain Rust, no FFI, no allocation in [`Environment::sample`].
+//! (`aerobot_physics::Inputs`; the two share the bottom crate `planet`). Plain Rust, no FFI, no allocation in [`Environment::sample`].
 //!
 //! - Earth ([`earth`], [`solar`], [`time`]): NOAA solar position from the UTC start
 //!   (`start_utc`, ISO 8601) plus the elapsed time; Meinel clear-sky beam at the
@@ -36,117 +36,15 @@ pub mod venus;
 
 use std::fmt;
 
-use aerobot_physics::atmosphere::{AtmState, Atmosphere, AtmosphereError};
-use aerobot_physics::environment::EnvironmentPoint;
-use aerobot_physics::{EnvironmentModel, Inputs, Planet};
+use planet::atmosphere::{AtmState, Atmosphere, AtmosphereError};
+use planet::{EnvironmentModel, Planet};
 
-/// The environment's parameters (names as the FMUs use them in docs/environment.md).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Which planet (`planet`).
-    pub planet: Planet,
-    /// Offset added to the built-in atmosphere's temperature [K] (`T_offset`).
-    pub t_offset: f64,
-    /// UTC date and time at time 0, ISO 8601 (`start_utc`; Earth).
-    pub start_utc: String,
-    /// Local solar time at `lon0` at time 0 [h] (`local_solar_time0`; Venus).
-    pub local_solar_time0: f64,
-    /// Longitude where `local_solar_time0` holds [deg east] (`lon0`; Venus).
-    pub lon0: f64,
-    /// Ground elevation [m] (`z_ground`).
-    pub z_ground: f64,
-    /// Ground shortwave albedo (`ground_albedo`; Earth).
-    pub ground_albedo: f64,
-    /// Ground infrared emissivity (`ground_emissivity`; Earth).
-    pub ground_emissivity: f64,
-    /// Daily maximum and minimum of the ground skin temperature [K] (`T_ground_max` at
-    /// `ground_peak_time`, `T_ground_min` at sunrise; Earth).
-    pub t_ground_max: f64,
-    pub t_ground_min: f64,
-    /// Daily maximum and minimum of the screen-level air temperature at the ground [K]
-    /// (`T_air_max`, `T_air_min`; Earth).
-    pub t_air_max: f64,
-    pub t_air_min: f64,
-    /// Depth of the night and dawn surface inversion [m] (`inversion_depth`; Earth).
-    pub inversion_depth: f64,
-    /// Local solar time of the warmest ground [h] (`ground_peak_time`; Earth).
-    pub ground_peak_time: f64,
-    /// Dew point of the air at the ground [K] (`T_dew_ground`; Earth).
-    pub t_dew_ground: f64,
-    /// Scale height of the water vapour pressure [m] (`vapour_scale_height`; Earth).
-    pub vapour_scale_height: f64,
-    /// Wind at the reference height [m/s] (`wind_east`, `wind_north`, `wind_up`); on
-    /// Venus added to the built-in profile.
-    pub wind_east: f64,
-    pub wind_north: f64,
-    pub wind_up: f64,
-    /// Reference height above the ground of the wind values [m] (`wind_z_ref`; Earth).
-    pub wind_z_ref: f64,
-    /// Power-law exponent of the horizontal wind with height (`wind_shear_exponent`;
-    /// Earth; 0 = constant wind, 1/7 = neutral open terrain).
-    pub wind_shear_exponent: f64,
-    /// Multiplies the Venus zonal and meridional wind profiles (`wind_scale`; Venus).
-    pub wind_scale: f64,
-}
-
-impl Default for Params {
-    fn default() -> Self {
-        Self::nevada()
-    }
-}
-
-impl Params {
-    /// Flight 2: Black Rock desert (40.87 N, 119.06 W, 1.3 km), 16 July 2022 at sunrise
-    /// (05:45 PDT = 12:45 UTC). Ground and air values: docs/environment.md. The values the
-    /// aerobot model also has are its defaults (`aerobot_physics::Params::nevada`), written
-    /// once there; `lon0` is 0 here (the environment FMU's longitude reference).
-    pub fn nevada() -> Self {
-        Self { lon0: 0.0, ..Self::of_aerobot(&aerobot_physics::Params::nevada()) }
-    }
-
-    /// The built-in environment of an aerobot with parameters `p`: planet, `T_offset`,
-    /// `z_ground`, the start (`start_utc`, `local_solar_time0` at `lon0`), ground, air,
-    /// Earth wind (`wind_*_ref`, `wind_z_ref`, `wind_shear_exponent`) and Venus wind scale
-    /// from `p`.
-    pub fn of_aerobot(p: &aerobot_physics::Params) -> Self {
-        Self {
-            planet: p.planet,
-            t_offset: p.t_offset,
-            start_utc: p.start_utc.clone(),
-            local_solar_time0: p.local_solar_time0,
-            lon0: p.lon0,
-            z_ground: p.z_ground,
-            ground_albedo: p.ground_albedo,
-            ground_emissivity: p.ground_emissivity,
-            t_ground_max: p.t_ground_max,
-            t_ground_min: p.t_ground_min,
-            t_air_max: p.t_air_max,
-            t_air_min: p.t_air_min,
-            inversion_depth: p.inversion_depth,
-            ground_peak_time: p.ground_peak_time,
-            t_dew_ground: p.t_dew_ground,
-            vapour_scale_height: p.vapour_scale_height,
-            wind_east: p.wind_east_ref,
-            wind_north: p.wind_north_ref,
-            wind_up: p.wind_up_ref,
-            wind_z_ref: p.wind_z_ref,
-            wind_shear_exponent: p.wind_shear_exponent,
-            wind_scale: p.wind_scale,
-        }
-    }
-
-    /// The paper's Venus flight: local sunset (18 h) at longitude 0, VIRA as tabulated.
-    pub fn venus() -> Self {
-        Self {
-            planet: Planet::Venus,
-            t_offset: 0.0,
-            local_solar_time0: 18.0,
-            lon0: 0.0,
-            z_ground: 0.0,
-            ..Self::nevada()
-        }
-    }
-}
+/// The environment at one time and place.
+pub use planet::Sample;
+/// The environment's parameters are the site's (names as the FMUs use them in
+/// docs/environment.md): `Params::nevada()` is Flight 2's Black Rock morning,
+/// `Params::venus()` the paper's Venus flight.
+pub use planet::Site as Params;
 
 /// Why the environment could not be built or evaluated; the message names the variable
 /// and its value.
@@ -187,65 +85,6 @@ impl From<AtmosphereError> for EnvError {
     }
 }
 
-/// The environment at one time and place: the outputs of the environment FMU, with the
-/// units and meanings of the aerobot's matching inputs.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Sample {
-    /// Direct solar beam, normal to the beam [W/m2] (`E_solar_direct`).
-    pub e_solar_direct: f64,
-    /// Diffuse downwelling solar on a horizontal surface [W/m2] (`E_solar_down`).
-    pub e_solar_down: f64,
-    /// Upwelling (ground-reflected or cloud-scattered) solar [W/m2] (`E_solar_up`).
-    pub e_solar_up: f64,
-    /// Upwelling infrared [W/m2] (`E_ir_up`).
-    pub e_ir_up: f64,
-    /// Downwelling infrared [W/m2] (`E_ir_down`).
-    pub e_ir_down: f64,
-    /// Geometric solar zenith angle [rad] (`sun_zenith`).
-    pub sun_zenith: f64,
-    /// Wind [m/s] (`wind_east`, `wind_north`, `wind_up`).
-    pub wind_east: f64,
-    pub wind_north: f64,
-    pub wind_up: f64,
-    /// Air pressure [Pa], temperature [K] and density [kg/m3] (`P_atm`, `T_atm`,
-    /// `rho_atm`): on Earth the boundary layer over the built-in atmosphere, on Venus the
-    /// built-in atmosphere.
-    pub p_atm: f64,
-    pub t_atm: f64,
-    pub rho_atm: f64,
-    /// Air temperature gradient dT/dz [K/m] (the model's `lapse_rate_in`).
-    pub lapse_rate: f64,
-    /// Air pressure gradient dp/dz at a fixed time [Pa/m].
-    pub dpdz: f64,
-    /// Local (apparent) solar time [h], 0..24 (`local_solar_time`).
-    pub local_solar_time: f64,
-}
-
-impl Sample {
-    /// Writes this sample into the aerobot model's inputs (the pump and vent commands
-    /// are left as they are): each flux, the sun's zenith and the wind to the input of the
-    /// same name, the air to the external-atmosphere inputs (`P_atm_in`, `T_atm_in`,
-    /// `dTdz_atm_in`).
-    pub fn to_model_inputs(&self, inputs: &mut Inputs) {
-        inputs.e_solar_direct = self.e_solar_direct;
-        inputs.sun_zenith = self.sun_zenith;
-        inputs.e_solar_down = self.e_solar_down;
-        inputs.e_solar_up = self.e_solar_up;
-        inputs.e_ir_up = self.e_ir_up;
-        inputs.e_ir_down = self.e_ir_down;
-        inputs.wind_east = self.wind_east;
-        inputs.wind_north = self.wind_north;
-        inputs.wind_up = self.wind_up;
-        inputs.p_atm_in = self.p_atm;
-        inputs.t_atm_in = self.t_atm;
-        inputs.lapse_rate_in = self.lapse_rate;
-    }
-}
-
-/// The aerobot model's built-in environment: [`Environment::sample`] at the aerobot's own
-/// time and position, written into the model's inputs as [`Sample::to_model_inputs`] does
-/// (the atmosphere goes to the model as the returned air, not as its external-atmosphere
-/// inputs).
 impl Environment {
     /// Local solar time [h] at time `t` [s after the start], latitude `lat` and longitude
     /// `lon` [deg]: what [`Environment::sample`] gives, without the rest of the sample.
@@ -261,29 +100,8 @@ impl Environment {
 }
 
 impl EnvironmentModel for Environment {
-    fn write_inputs(
-        &self,
-        t: f64,
-        z: f64,
-        lat: f64,
-        lon: f64,
-        inputs: &mut Inputs,
-    ) -> Result<EnvironmentPoint, String> {
-        let s = self.sample(t, z, lat, lon).map_err(|e| e.to_string())?;
-        inputs.e_solar_direct = s.e_solar_direct;
-        inputs.sun_zenith = s.sun_zenith;
-        inputs.e_solar_down = s.e_solar_down;
-        inputs.e_solar_up = s.e_solar_up;
-        inputs.e_ir_up = s.e_ir_up;
-        inputs.e_ir_down = s.e_ir_down;
-        inputs.wind_east = s.wind_east;
-        inputs.wind_north = s.wind_north;
-        inputs.wind_up = s.wind_up;
-        Ok(EnvironmentPoint {
-            local_solar_time: s.local_solar_time,
-            air: AtmState { p: s.p_atm, t: s.t_atm, rho: s.rho_atm, dtdz: s.lapse_rate, extrapolated: false },
-            dpdz: s.dpdz,
-        })
+    fn sample_at(&self, t: f64, z: f64, lat: f64, lon: f64) -> Result<Sample, String> {
+        self.sample(t, z, lat, lon).map_err(|e| e.to_string())
     }
 
     fn local_solar_time(&self, t: f64, lat: f64, lon: f64) -> f64 {
@@ -388,9 +206,9 @@ impl Environment {
             p.vapour_scale_height > 0.0,
             "must be positive (m)",
         )?;
-        check("wind_east", p.wind_east, true, "must be finite")?;
-        check("wind_north", p.wind_north, true, "must be finite")?;
-        check("wind_up", p.wind_up, true, "must be finite")?;
+        check("wind_east", p.wind_east_ref, true, "must be finite")?;
+        check("wind_north", p.wind_north_ref, true, "must be finite")?;
+        check("wind_up", p.wind_up_ref, true, "must be finite")?;
         check("wind_z_ref", p.wind_z_ref, p.wind_z_ref > 0.0, "must be positive (m)")?;
         check(
             "wind_shear_exponent",
@@ -413,7 +231,7 @@ impl Environment {
         &self.params
     }
 
-    /// The built-in atmosphere it uses (the aerobot model's own).
+    /// The built-in atmosphere it uses (crate `planet`, the aerobot model's own).
     pub fn atmosphere(&self) -> &Atmosphere {
         &self.atmosphere
     }
@@ -528,9 +346,9 @@ impl Environment {
                     t_layer,
                 );
                 let f = earth::wind_profile_factor(z, p.z_ground, p.wind_z_ref, p.wind_shear_exponent);
-                s.wind_east = p.wind_east * f;
-                s.wind_north = p.wind_north * f;
-                s.wind_up = p.wind_up;
+                s.wind_east = p.wind_east_ref * f;
+                s.wind_north = p.wind_north_ref * f;
+                s.wind_up = p.wind_up_ref;
             }
             Planet::Venus => {
                 let lst = venus::local_solar_time(t, lon, p.local_solar_time0, p.lon0);
@@ -542,9 +360,9 @@ impl Environment {
                 (s.e_solar_down, s.e_solar_up) = venus::solar_fluxes(z, zen);
                 (s.e_ir_up, s.e_ir_down) = venus::thermal_fluxes(air.t, venus::thermal_net_up(lat));
                 let (u, v) = venus::wind(z, lat);
-                s.wind_east = p.wind_scale * u + p.wind_east;
-                s.wind_north = p.wind_scale * v + p.wind_north;
-                s.wind_up = p.wind_up;
+                s.wind_east = p.wind_scale * u + p.wind_east_ref;
+                s.wind_north = p.wind_scale * v + p.wind_north_ref;
+                s.wind_up = p.wind_up_ref;
             }
         }
         Ok(s)
@@ -633,8 +451,7 @@ mod tests {
         let eps = p.ground_emissivity;
         let skin = |t: f64| {
             let s = e.sample(t, p.z_ground, 40.87, -119.06).unwrap();
-            let t_g =
-                ((s.e_ir_up - (1.0 - eps) * s.e_ir_down) / (eps * aerobot_physics::heat::SIGMA)).powf(0.25);
+            let t_g = ((s.e_ir_up - (1.0 - eps) * s.e_ir_down) / (eps * planet::SIGMA)).powf(0.25);
             (t_g, s.t_atm, s.local_solar_time)
         };
         let (t_g, t_air, lst) = skin(0.0);

@@ -4,7 +4,7 @@
 //! Every number with its source (or marked as an approximation) is in
 //! docs/environment.md, section "Venus".
 
-use aerobot_physics::heat::SIGMA;
+use planet::SIGMA;
 
 /// Venus's mean solar day [s] (116.75 Earth days). Venus turns retrograde, so the sun
 /// rises in the west and the local solar time at a fixed longitude advances 24 h per

@@ -1,4 +1,4 @@
-//! `Environment::sample` and `Sample::to_model_inputs` allocate nothing, on either planet
+//! `Environment::sample` allocates nothing, on either planet
 //! and on the error path. A counting global allocator wraps the system one for this test
 //! binary and counts the allocations of the test's own thread (the test harness's main
 //! thread allocates now and then while the test runs, e.g. under load: 4 such allocations
@@ -7,7 +7,6 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use aerobot_physics::Inputs;
 use environment_physics::{Environment, Params};
 
 struct Counting;
@@ -46,17 +45,14 @@ static GLOBAL: Counting = Counting;
 fn sample_does_not_allocate() {
     let earth = Environment::new(&Params::nevada()).unwrap();
     let venus = Environment::new(&Params::venus()).unwrap();
-    let mut inputs = Inputs::default();
     let mut sum = 0.0;
     let before = allocations();
     for k in 0..2000 {
         let t = k as f64 * 97.0;
         let s = earth.sample(t, 1300.0 + k as f64, 40.87, -119.06).unwrap();
-        s.to_model_inputs(&mut inputs);
-        sum += inputs.e_solar_direct + s.e_ir_up;
+        sum += s.e_solar_direct + s.e_ir_up;
         let s = venus.sample(t * 400.0, 52_000.0 + 5.0 * k as f64, 5.0, -0.1 * k as f64).unwrap();
-        s.to_model_inputs(&mut inputs);
-        sum += inputs.e_solar_direct + s.e_ir_up;
+        sum += s.e_solar_direct + s.e_ir_up;
         assert!(earth.sample(t, f64::NAN, 0.0, 0.0).is_err());
         assert!(venus.sample(t, 1.0e6, 0.0, 0.0).is_err());
     }

@@ -46,7 +46,7 @@ impl Position {
     /// The aerobot's release point of its Nevada defaults (Flight 2 at Black Rock).
     pub fn nevada() -> Self {
         let a = aerobot_physics::Params::nevada();
-        Self { z: a.z0, lat: a.lat0, lon: a.lon0 }
+        Self { z: a.z0, lat: a.lat0, lon: a.site.lon0 }
     }
 }
 
@@ -202,11 +202,11 @@ static TABLE: [Entry<EnvValues>; 38] = [
         "Dew point of the air at the ground (sets the water vapour of the clear-sky longwave); Earth"),
     real!(param 111, "vapour_scale_height", params.vapour_scale_height, "m", "km",
         "e-folding height of the water vapour pressure above the ground; Earth"),
-    real!(param 112, "wind_east_ref", params.wind_east, "m/s", _,
+    real!(param 112, "wind_east_ref", params.wind_east_ref, "m/s", _,
         "Eastward wind at wind_z_ref above the ground (Earth); on Venus added to the built-in profile"),
-    real!(param 113, "wind_north_ref", params.wind_north, "m/s", _,
+    real!(param 113, "wind_north_ref", params.wind_north_ref, "m/s", _,
         "Northward wind at wind_z_ref above the ground (Earth); on Venus added to the built-in profile"),
-    real!(param 114, "wind_up_ref", params.wind_up, "m/s", _, "Upward wind, at every height"),
+    real!(param 114, "wind_up_ref", params.wind_up_ref, "m/s", _, "Upward wind, at every height"),
     real!(param 115, "wind_z_ref", params.wind_z_ref, "m", _,
         "Height above the ground where wind_east_ref and wind_north_ref hold; Earth"),
     real!(param 116, "wind_shear_exponent", params.wind_shear_exponent, "1", _,

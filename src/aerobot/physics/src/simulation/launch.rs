@@ -185,9 +185,9 @@ impl Ctx<'_> {
 
 fn atmosphere_for(p: &Params, inputs: &Inputs) -> Result<Atmosphere, ModelError> {
     Ok(if p.external_atmosphere {
-        Atmosphere::external(p.planet, p.z0, inputs.p_atm_in, inputs.t_atm_in, inputs.lapse_rate_in)?
+        Atmosphere::external(p.site.planet, p.z0, inputs.p_atm_in, inputs.t_atm_in, inputs.lapse_rate_in)?
     } else {
-        Atmosphere::built_in(p.planet, p.t_offset)
+        Atmosphere::built_in(p.site.planet, p.site.t_offset)
     })
 }
 
@@ -243,7 +243,9 @@ impl Simulation {
         let mut at_launch = inputs;
         let env_air = match env.as_deref() {
             Some(e) => Some(
-                e.write_inputs(t0, p.z0, p.lat0, p.lon0, &mut at_launch).map_err(RhsError::Environment)?.air,
+                e.write_inputs(t0, p.z0, p.lat0, p.site.lon0, &mut at_launch)
+                    .map_err(RhsError::Environment)?
+                    .air,
             ),
             None => None,
         };
@@ -266,12 +268,12 @@ impl Simulation {
         let mut y = [0.0; N];
         y[Z] = p.z0;
         y[LAT] = p.lat0.to_radians();
-        y[LON] = p.lon0.to_radians();
+        y[LON] = p.site.lon0.to_radians();
         y[T1..=TSP].fill(t);
         (y[MZP], y[MSP]) = (m_zp, m_sp);
         // A release in the air starts moving with it (docs/model.md, "Initialization"); one on
         // the ground is held there at rest, in the wind.
-        let airborne = p.z0 > p.z_ground;
+        let airborne = p.z0 > p.site.z_ground;
         if airborne {
             (y[VE], y[VN]) = (at_launch.wind_east, at_launch.wind_north);
         }

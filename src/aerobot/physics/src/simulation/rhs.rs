@@ -348,7 +348,8 @@ impl Ctx<'_> {
         let g_sp = thermal::sp_taut_function(modes.zp_full, &inv);
         let zp = if modes.zp_full { -g_zp } else { g_zp };
         let sp = if modes.sp_slack { g_sp } else { -g_sp };
-        let ground = if modes.on_ground { self.lift_at_rest(modes, y, t)? } else { self.p.z_ground - y[Z] };
+        let ground =
+            if modes.on_ground { self.lift_at_rest(modes, y, t)? } else { self.p.site.z_ground - y[Z] };
         // The SP burst (index BURST_EVENT): its gauge pressure minus the burst pressure
         // `sp_burst_factor * dP_SP_max`. Not a mode switch: a terminal event, located like
         // the others but never settled.
@@ -390,7 +391,7 @@ impl Ctx<'_> {
                 } else {
                     // Touchdown: inelastic, the aerobot stops on the ground. It rests there
                     // if the net force at rest points down, else it stays free (at rest).
-                    y[Z] = self.p.z_ground;
+                    y[Z] = self.p.site.z_ground;
                     y[VZ] = 0.0;
                     y[VE] = 0.0;
                     y[VN] = 0.0;

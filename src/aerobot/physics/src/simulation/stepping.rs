@@ -174,7 +174,7 @@ impl Simulation {
             self.core.inputs = *inputs;
             if external {
                 self.core.atmosphere = Atmosphere::external(
-                    self.params.planet,
+                    self.params.site.planet,
                     self.core.y[Z],
                     inputs.p_atm_in,
                     inputs.t_atm_in,

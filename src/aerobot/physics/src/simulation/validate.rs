@@ -20,7 +20,7 @@ fn check(name: &'static str, value: f64, ok: bool, requirement: &'static str) ->
 /// owns it: the shape design (radii, cone angle, areal densities; `ShapeDesign::validate`),
 /// the integrator options (`h_max`, tolerances) and the atmosphere.
 pub fn validate_params(p: &Params) -> Result<(), ModelError> {
-    check("z0", p.z0, p.z0 >= p.z_ground, "must not be below z_ground")?;
+    check("z0", p.z0, p.z0 >= p.site.z_ground, "must not be below z_ground")?;
     check("dP_ZP_max", p.dp_zp_max, p.dp_zp_max >= 0.0, "must be a non-negative pressure")?;
     check(
         "dP_pump_shutoff",

@@ -1,14 +1,14 @@
 //! An airborne release in the built-in environment (docs/model.md, "Initialization"): the
 //! aerobot starts moving with the wind, its nodes steady in the air it moves with.
 //!
-//! `cargo test --release -p environment-physics --test release -- --nocapture` prints the
+//! `cargo test --release -p aerobot-physics --test environment_release -- --nocapture` prints the
 //! numbers.
 
 use std::sync::Arc;
 
 use aerobot_physics::simulation::Simulation;
 use aerobot_physics::{EnvironmentModel, Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use environment_physics::Environment;
 
 fn venus() -> (Params, Inputs) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
@@ -23,8 +23,13 @@ fn venus() -> (Params, Inputs) {
 #[test]
 fn a_venus_noon_release_starts_steady_and_moving_with_the_wind() {
     let (p, inputs) = venus();
-    let p = Params { local_solar_time0: 12.0, z0: 55_000.0, free_lift0: 0.0, ..p };
-    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap());
+    let p = Params {
+        site: aerobot_physics::Site { local_solar_time0: 12.0, ..p.site.clone() },
+        z0: 55_000.0,
+        free_lift0: 0.0,
+        ..p
+    };
+    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&p.site).unwrap());
     let mut sim = Simulation::with_environment(&p, &inputs, 0.0, Some(Arc::clone(&env))).unwrap();
     let e = sim.evaluation().unwrap();
     let rates: Vec<f64> = e.dy[6..12].to_vec();

@@ -29,7 +29,7 @@ use core::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::gas::{Gas, EARTH_AIR, VENUS_CO2_N2};
-use crate::vars::Planet;
+use crate::Planet;
 
 /// Radius, surface gravity, atmospheric gas and rotation of a planet.
 #[derive(Clone, Copy, Debug, PartialEq)]

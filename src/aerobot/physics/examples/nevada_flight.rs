@@ -1,7 +1,7 @@
 //! The Nevada Flight 2 in the environment, with environment parameters from the command
 //! line, to see which physics sets the float altitude:
 //!
-//! `cargo run --release -p environment-physics --example nevada_flight -- \
+//! `cargo run --release -p aerobot-physics --example nevada_flight -- \
 //!     [T_ground_max=328] [T_ground_min=282.3] [T_air_max=306.6] [T_air_min=284.3] \
 //!     [inversion_depth=200] [T_offset=20] [ground_albedo=0.35] \
 //!     [T_dew_ground=275] [start_utc=2022-07-16T12:45:00Z] [convection=max|forced] [hours=6] \
@@ -42,7 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "inversion_depth" => ep.inversion_depth = v.parse()?,
             "T_offset" => {
                 ep.t_offset = v.parse()?;
-                p.t_offset = ep.t_offset;
+                p.site.t_offset = ep.t_offset;
             }
             "ground_albedo" => ep.ground_albedo = v.parse()?,
             "T_dew_ground" => ep.t_dew_ground = v.parse()?,
@@ -74,12 +74,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // its external atmosphere, held over each step like the fluxes.
     p.external_atmosphere = true;
     let air = |s: &environment_physics::Sample, inputs: &mut Inputs| {
-        s.to_model_inputs(inputs);
+        inputs.set_connected(s);
         inputs.t_atm_in +=
             air_amplitude * (2.0 * std::f64::consts::PI * (s.local_solar_time - air_peak) / 24.0).cos();
     };
     let mut inputs = Inputs::default();
-    air(&env.sample(env_time.unwrap_or(0.0), p.z0, p.lat0, p.lon0)?, &mut inputs);
+    air(&env.sample(env_time.unwrap_or(0.0), p.z0, p.lat0, p.site.lon0)?, &mut inputs);
     let mut sim = Simulation::new(&p, &inputs, 0.0)?;
     let n = (hours * 3600.0) as usize;
     let (mut z_max, mut t_max, mut dp_max) = (sim.outputs().z, 0.0, sim.outputs().dp_sp);

@@ -4,7 +4,7 @@
 //! position and the time and held over the step (the coupling an FMU master with a
 //! one-step delay makes).
 //!
-//! Run with `cargo test --release -p environment-physics --test flight -- --nocapture` to
+//! Run with `cargo test --release -p aerobot-physics --test environment_flight -- --nocapture` to
 //! see the numbers docs/environment.md quotes.
 
 use std::sync::Arc;
@@ -37,7 +37,7 @@ struct Flight {
 fn fly_nevada(edit: impl Fn(&mut Params)) -> Flight {
     let mut p = Params::nevada();
     edit(&mut p);
-    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap());
+    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&p.site).unwrap());
     let inputs = Inputs::default();
     let mut sim =
         Simulation::with_environment(&p, &inputs, 0.0, Some(Arc::clone(&env))).expect("Nevada initializes");
@@ -128,7 +128,7 @@ fn nevada_flight_2_in_the_environment() {
     report("Flight 2, forced convection only (paper Eq. 25)", &forced);
     // The ground skin temperature's daily swing, the largest sensitivity
     // (docs/environment.md): the same flight over a ground held at 308 K.
-    let flat = fly_nevada(|p| (p.t_ground_max, p.t_ground_min) = (308.0, 308.0));
+    let flat = fly_nevada(|p| (p.site.t_ground_max, p.site.t_ground_min) = (308.0, 308.0));
     report("Flight 2, ground skin temperature held at 308 K", &flat);
     println!(
         "max(forced, natural) against forced only: ceiling {:+.0} m, z(6 h) {:+.0} m, band {:+.0} m",
@@ -143,8 +143,8 @@ fn nevada_flight_2_in_the_environment() {
     assert!(t_off <= 60.0, "lift-off at {t_off} s");
     // The dawn air at the pad is the screen-level minimum of the day (Parton and Logan at
     // sunrise), far below the free atmosphere's 299.7 K there.
-    let e0 = Environment::new(&EnvParams::of_aerobot(&p)).unwrap().sample(0.0, p.z0, p.lat0, p.lon0).unwrap();
-    assert!((e0.t_atm - p.t_air_min).abs() < 1.0, "dawn air {} K", e0.t_atm);
+    let e0 = Environment::new(&p.site).unwrap().sample(0.0, p.z0, p.lat0, p.site.lon0).unwrap();
+    assert!((e0.t_atm - p.site.t_air_min).abs() < 1.0, "dawn air {} K", e0.t_atm);
     // The rising sun and the warming ground lift it well above the launch site.
     assert!(max.z_max > 2000.0, "ceiling {:.0} m", max.z_max);
     // Without the ground's daily warming the superheat grows less: a lower flight.
@@ -185,8 +185,8 @@ fn venus_preset() -> (Params, Inputs) {
 #[test]
 fn venus_ten_days_from_local_sunset() {
     let (p, mut inputs) = venus_preset();
-    let env = Environment::new(&EnvParams { lon0: p.lon0, ..EnvParams::venus() }).unwrap();
-    env.sample(0.0, p.z0, p.lat0, p.lon0).unwrap().to_model_inputs(&mut inputs);
+    let env = Environment::new(&EnvParams { lon0: p.site.lon0, ..EnvParams::venus() }).unwrap();
+    inputs.set_connected(&env.sample(0.0, p.z0, p.lat0, p.site.lon0).unwrap());
     let mut sim = Simulation::new(&p, &inputs, 0.0).expect("Venus preset initializes");
     let dt = 60.0;
     let n = (10.0 * 86_400.0 / dt) as usize;
@@ -195,7 +195,7 @@ fn venus_ten_days_from_local_sunset() {
     // solar time of its highest altitude.
     let mut days: Vec<(f64, f64, f64)> = Vec::new(); // (z max, LST at max, t at max)
     let mut cur: Option<(f64, f64, f64)> = None;
-    let mut last_lst = env.sample(0.0, p.z0, p.lat0, p.lon0).unwrap().local_solar_time;
+    let mut last_lst = env.sample(0.0, p.z0, p.lat0, p.site.lon0).unwrap().local_solar_time;
     let lon_start = sim.outputs().lon;
     let mut lon_unwrapped = 0.0;
     let mut lon_wind = 0.0;
@@ -203,7 +203,7 @@ fn venus_ten_days_from_local_sunset() {
     for k in 1..=n {
         let o = *sim.outputs();
         let s = env.sample(sim.time(), o.z, o.lat, o.lon).unwrap();
-        s.to_model_inputs(&mut inputs);
+        inputs.set_connected(&s);
         if s.local_solar_time < last_lst {
             // Local midnight passed: close the day (a full one only if it was opened).
             if let Some(d) = cur.take() {
@@ -270,17 +270,25 @@ fn the_built_in_earth_wind_blows_the_aerobot() {
     // The aerobot's own wind parameters reach its built-in environment: 5 m/s from the
     // west at 10 m, a 1/7 power law; after 10 min of flight the aerobot moves east at the
     // wind of its height (drag couples it within a few per cent).
-    let p = Params { wind_east_ref: 5.0, wind_shear_exponent: 1.0 / 7.0, ..Params::nevada() };
-    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap());
+    let nevada = Params::nevada();
+    let p = Params {
+        site: aerobot_physics::Site {
+            wind_east_ref: 5.0,
+            wind_shear_exponent: 1.0 / 7.0,
+            ..nevada.site.clone()
+        },
+        ..nevada
+    };
+    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&p.site).unwrap());
     let inputs = Inputs::default();
     let mut sim = Simulation::with_environment(&p, &inputs, 0.0, Some(Arc::clone(&env))).unwrap();
     for k in 1..=600 {
         sim.do_step(k as f64, &inputs).unwrap();
     }
     let o = sim.outputs();
-    let wind = 5.0 * ((o.z - p.z_ground) / p.wind_z_ref).powf(1.0 / 7.0);
+    let wind = 5.0 * ((o.z - p.site.z_ground) / p.site.wind_z_ref).powf(1.0 / 7.0);
     println!("after 10 min: z {:.0} m, v_east {:.3} m/s, wind there {wind:.3} m/s", o.z, o.v_east);
-    assert!(o.z > p.z_ground + 10.0);
+    assert!(o.z > p.site.z_ground + 10.0);
     assert!((o.v_east - wind).abs() < 0.05 * wind, "v_east {} against the wind {wind}", o.v_east);
-    assert!(o.lon > p.lon0, "drifted east");
+    assert!(o.lon > p.site.lon0, "drifted east");
 }
