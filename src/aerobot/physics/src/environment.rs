@@ -51,36 +51,19 @@ impl Inputs {
     }
 }
 
-/// An environment's sample written into the model's inputs.
-pub trait WriteInputs {
-    /// Writes the environment fields of `inputs` for time `t` [s], altitude `z` [m],
-    /// latitude `lat` and longitude `lon` [deg] ([`Inputs::set_environment`]) and returns
-    /// the local solar time and the air there. No allocation on success.
-    fn write_inputs(
-        &self,
-        t: f64,
-        z: f64,
-        lat: f64,
-        lon: f64,
-        inputs: &mut Inputs,
-    ) -> Result<EnvironmentPoint, String>;
-}
-
-impl<E: EnvironmentModel + ?Sized> WriteInputs for E {
-    fn write_inputs(
-        &self,
-        t: f64,
-        z: f64,
-        lat: f64,
-        lon: f64,
-        inputs: &mut Inputs,
-    ) -> Result<EnvironmentPoint, String> {
-        let s = self.sample_at(t, z, lat, lon)?;
-        inputs.set_environment(&s);
-        Ok(EnvironmentPoint {
-            local_solar_time: s.local_solar_time,
-            air: AtmState { p: s.p_atm, t: s.t_atm, rho: s.rho_atm, dtdz: s.lapse_rate, extrapolated: false },
-            dpdz: s.dpdz,
-        })
-    }
+/// Writes the environment fields of `inputs` for time `t` [s], altitude `z` [m], latitude
+/// `lat` and longitude `lon` [deg] from `env` ([`Inputs::set_environment`]) and returns the
+/// local solar time and the air there. No allocation on success.
+pub fn write_inputs(
+    env: &dyn EnvironmentModel,
+    (t, z, lat, lon): (f64, f64, f64, f64),
+    inputs: &mut Inputs,
+) -> Result<EnvironmentPoint, String> {
+    let s = env.sample_at(t, z, lat, lon)?;
+    inputs.set_environment(&s);
+    Ok(EnvironmentPoint {
+        local_solar_time: s.local_solar_time,
+        air: AtmState { p: s.p_atm, t: s.t_atm, rho: s.rho_atm, dtdz: s.lapse_rate, extrapolated: false },
+        dpdz: s.dpdz,
+    })
 }

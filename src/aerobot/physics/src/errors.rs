@@ -52,17 +52,18 @@ impl fmt::Display for RhsError {
 
 impl std::error::Error for RhsError {}
 
-impl From<AtmosphereError> for RhsError {
-    fn from(e: AtmosphereError) -> Self {
-        RhsError::Atmosphere(e)
-    }
+/// `From` for each error an error wraps as a variant of the same name.
+macro_rules! wraps {
+    ($outer:ident: $($inner:ident => $variant:ident),+) => {
+        $(impl From<$inner> for $outer {
+            fn from(e: $inner) -> Self {
+                $outer::$variant(e)
+            }
+        })+
+    };
 }
 
-impl From<ShapeError> for RhsError {
-    fn from(e: ShapeError) -> Self {
-        RhsError::Shape(e)
-    }
-}
+wraps!(RhsError: AtmosphereError => Atmosphere, ShapeError => Shape);
 
 /// Why a simulation could not be built, or an input was rejected.
 #[derive(Clone, Debug, PartialEq)]
@@ -136,20 +137,4 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-impl From<AtmosphereError> for ModelError {
-    fn from(e: AtmosphereError) -> Self {
-        ModelError::Atmosphere(e)
-    }
-}
-
-impl From<ShapeError> for ModelError {
-    fn from(e: ShapeError) -> Self {
-        ModelError::Shape(e)
-    }
-}
-
-impl From<RhsError> for ModelError {
-    fn from(e: RhsError) -> Self {
-        ModelError::Rhs(e)
-    }
-}
+wraps!(ModelError: AtmosphereError => Atmosphere, ShapeError => Shape, RhsError => Rhs);

@@ -62,7 +62,7 @@ pub use ode as integrator;
 /// The planets, gases and atmospheres the model shares with its environment (crate `planet`).
 pub use planet::{atmosphere, gas};
 
-pub use environment::{EnvironmentModel, Sample, WriteInputs};
+pub use environment::{EnvironmentModel, Sample};
 pub use planet::Site;
 pub use vars::{
     EnvironmentSource, ExternalConvection, Inputs, ModelValues, Outputs, Params, Planet, ShapeRegime,

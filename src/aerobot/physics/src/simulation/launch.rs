@@ -160,7 +160,8 @@ impl Ctx<'_> {
             let mut i = held;
             if let Some(env) = self.env {
                 // What the environment gave at the launch point (its error already failed above).
-                let _ = env.write_inputs(t0, base[Z], base[LAT].to_degrees(), base[LON].to_degrees(), &mut i);
+                let _ =
+                    write_inputs(env, (t0, base[Z], base[LAT].to_degrees(), base[LON].to_degrees()), &mut i);
             }
             let mut environment = format!(
                 "E_solar_direct = {:.1} W/m2, sun_zenith = {:.2} deg, E_solar_down = {:.1} W/m2, \
@@ -243,7 +244,7 @@ impl Simulation {
         let mut at_launch = inputs;
         let env_air = match env.as_deref() {
             Some(e) => Some(
-                e.write_inputs(t0, p.z0, p.lat0, p.site.lon0, &mut at_launch)
+                write_inputs(e, (t0, p.z0, p.lat0, p.site.lon0), &mut at_launch)
                     .map_err(RhsError::Environment)?
                     .air,
             ),

@@ -67,7 +67,7 @@ use std::sync::{Arc, OnceLock};
 
 use crate::atmosphere::{AtmState, Atmosphere};
 use crate::dynamics;
-use crate::environment::{EnvironmentModel, WriteInputs};
+use crate::environment::{write_inputs, EnvironmentModel};
 use crate::free_lift::{fill, start, start_in, Fixed, Start, GAS};
 use crate::gas::Gas;
 use crate::heat::{self, GasProps, HeatInput, Irradiance};

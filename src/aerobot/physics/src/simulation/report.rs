@@ -153,28 +153,16 @@ impl fmt::Display for StepReport {
                 sep = "; ";
             }
         }
-        if self.sp_overpressure_began {
-            write!(f, "{sep}SP gauge pressure above dP_SP_max")?;
-            sep = "; ";
-        }
-        if self.zp_overpressure_began {
-            write!(f, "{sep}ZP superpressure above dP_ZP_max")?;
-            sep = "; ";
-        }
-        if self.pump_stalled_began {
-            write!(f, "{sep}the pump stalled: it works against 90 % of its shut-off head dP_pump_shutoff")?;
-            sep = "; ";
-        }
-        if self.zp_exhausted_began {
-            write!(f, "{sep}the ZP's helium is exhausted: the pump starves")?;
-            sep = "; ";
-        }
-        if self.sunrise {
-            write!(f, "{sep}sunrise at the aerobot")?;
-            sep = "; ";
-        }
-        if self.sunset {
-            write!(f, "{sep}sunset at the aerobot")?;
+        let began = [
+            (self.sp_overpressure_began, "SP gauge pressure above dP_SP_max"),
+            (self.zp_overpressure_began, "ZP superpressure above dP_ZP_max"),
+            (self.pump_stalled_began, "the pump stalled: it works against 90 % of its shut-off head dP_pump_shutoff"),
+            (self.zp_exhausted_began, "the ZP's helium is exhausted: the pump starves"),
+            (self.sunrise, "sunrise at the aerobot"),
+            (self.sunset, "sunset at the aerobot"),
+        ];
+        for (_, msg) in began.into_iter().filter(|(on, _)| *on) {
+            write!(f, "{sep}{msg}")?;
             sep = "; ";
         }
         if let Some(w) = self.shape_table_widened {

@@ -118,9 +118,9 @@ impl Ctx<'_> {
         let mut inputs = *self.inputs;
         let air = match self.env {
             Some(env) => {
-                let point = env
-                    .write_inputs(t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees(), &mut inputs)
-                    .map_err(RhsError::Environment)?;
+                let point =
+                    write_inputs(env, (t, y[Z], y[LAT].to_degrees(), y[LON].to_degrees()), &mut inputs)
+                        .map_err(RhsError::Environment)?;
                 if self.p.external_atmosphere {
                     self.atmosphere.at(y[Z])?
                 } else {
@@ -158,8 +158,7 @@ impl Ctx<'_> {
         let mut local_solar_time = 0.0;
         let mut env_air = None;
         if let Some(env) = self.env {
-            let point = env
-                .write_inputs(t, z, y[LAT].to_degrees(), y[LON].to_degrees(), &mut local)
+            let point = write_inputs(env, (t, z, y[LAT].to_degrees(), y[LON].to_degrees()), &mut local)
                 .map_err(RhsError::Environment)?;
             local_solar_time = point.local_solar_time;
             env_air = (!p.external_atmosphere).then_some((point.air, point.dpdz));
