@@ -175,6 +175,16 @@ fn finite(name: &'static str, value: f64) -> Result<f64, AtmosphereError> {
     }
 }
 
+/// A finite altitude within `[min, max]` of `model`.
+fn within(model: &'static str, z: f64, min: f64, max: f64) -> Result<(), AtmosphereError> {
+    finite("altitude z", z)?;
+    if (min..=max).contains(&z) {
+        Ok(())
+    } else {
+        Err(AtmosphereError::AltitudeOutOfRange { model, z, min, max })
+    }
+}
+
 fn positive(name: &'static str, value: f64, unit: &'static str) -> Result<f64, AtmosphereError> {
     finite(name, value)?;
     if value > 0.0 {
@@ -250,15 +260,7 @@ pub fn us1976(z: f64) -> Result<AtmState, AtmosphereError> {
 /// `dp/dz = -p g(z)/(R T)` with the standard's own temperature.
 #[inline]
 fn us1976_with_dpdz(z: f64) -> Result<(AtmState, f64), AtmosphereError> {
-    finite("altitude z", z)?;
-    if !(US1976_Z_MIN..=US1976_Z_MAX).contains(&z) {
-        return Err(AtmosphereError::AltitudeOutOfRange {
-            model: "US 1976",
-            z,
-            min: US1976_Z_MIN,
-            max: US1976_Z_MAX,
-        });
-    }
+    within("US 1976", z, US1976_Z_MIN, US1976_Z_MAX)?;
     let h = EARTH.geopotential(z);
     // Last layer whose base is at or below h (layer 0 also covers -5..0 km).
     let i = US_H_B.partition_point(|&hb| hb <= h).saturating_sub(1);
@@ -357,15 +359,7 @@ pub fn vira(z: f64) -> Result<AtmState, AtmosphereError> {
 /// `ln p` interpolation, `p ln(p_b/p_a)/(z_b - z_a)`; outside it the hydrostatic `-rho g`.
 #[inline]
 fn vira_with_dpdz(z: f64) -> Result<(AtmState, f64), AtmosphereError> {
-    finite("altitude z", z)?;
-    if !(VIRA_Z_MIN..=VIRA_Z_MAX).contains(&z) {
-        return Err(AtmosphereError::AltitudeOutOfRange {
-            model: "VIRA (with extrapolation)",
-            z,
-            min: VIRA_Z_MIN,
-            max: VIRA_Z_MAX,
-        });
-    }
+    within("VIRA (with extrapolation)", z, VIRA_Z_MIN, VIRA_Z_MAX)?;
     let tab = &VIRA_LOW_LATITUDE;
     let n = tab.len();
     let r = VENUS_CO2_N2.r_specific;

@@ -369,19 +369,11 @@ impl Ctx<'_> {
         match which {
             0 => {
                 modes.zp_full = !modes.zp_full;
-                if modes.zp_full {
-                    report.zp_filled = Some(t);
-                } else {
-                    report.zp_unfilled = Some(t);
-                }
+                *if modes.zp_full { &mut report.zp_filled } else { &mut report.zp_unfilled } = Some(t);
             }
             1 => {
                 modes.sp_slack = !modes.sp_slack;
-                if modes.sp_slack {
-                    report.sp_went_slack = Some(t);
-                } else {
-                    report.sp_went_taut = Some(t);
-                }
+                *if modes.sp_slack { &mut report.sp_went_slack } else { &mut report.sp_went_taut } = Some(t);
             }
             _ => {
                 if modes.on_ground {
