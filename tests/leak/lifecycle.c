@@ -11,53 +11,13 @@
  * usage: lifecycle <unpacked FMU directory> <number of 60 s steps>
  * Exit status 0 when every call returned the status expected, 1 otherwise. */
 #define _GNU_SOURCE
-#include <dlfcn.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef const char *fmi2String;
-typedef char fmi2Byte;
-typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
-typedef struct {
-    void (*logger)(void *, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
+#include "../c/fmu_loader.h"
 
 static int failures;
-static unsigned long log_calls;
-
-static void logger(void *env, fmi2String inst, fmi2Status st, fmi2String cat, fmi2String fmt, ...) {
-    char buf[4096];
-    va_list ap;
-    (void)env;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    log_calls++;
-    if (getenv("LEAK_VERBOSE"))
-        fprintf(stderr, "[%s %d %s] %s\n", inst ? inst : "?", (int)st, cat ? cat : "?", buf);
-}
-
-static void *lib;
-static void *sym(const char *name) {
-    void *p = dlsym(lib, name);
-    if (!p) {
-        fprintf(stderr, "lifecycle: %s not exported\n", name);
-        exit(2);
-    }
-    return p;
-}
 
 #define EXPECT(call, want)                                                                  \
     do {                                                                                    \
@@ -104,7 +64,8 @@ int main(int argc, char **argv) {
     char so[4096], uri[4096];
     char *guid, *id;
     int steps, k, aerobot;
-    fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, NULL};
+    fmi2CallbackFunctions cb = {fmu_logger, NULL, NULL, NULL, NULL};
+    fmu_library f;
     fmi2Component c;
     fmi2FMUstate s1 = NULL, s2 = NULL, s3 = NULL, leftover = NULL;
     size_t size = 0;
@@ -117,171 +78,131 @@ int main(int argc, char **argv) {
         return 2;
     }
     steps = atoi(argv[2]);
+    fmu_log_from = getenv("LEAK_VERBOSE") ? fmi2OK : FMU_LOG_NONE;
     id = read_attribute(argv[1], "modelIdentifier");
     aerobot = strcmp(id, "aerobot") == 0;
     snprintf(so, sizeof so, "%s/binaries/linux64/%s.so", argv[1], id);
     snprintf(uri, sizeof uri, "file://%s/resources", argv[1]);
-    lib = dlopen(so, RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-        fprintf(stderr, "lifecycle: %s\n", dlerror());
-        return 2;
-    }
+    if (!fmu_load(&f, so)) return 2;
     guid = read_attribute(argv[1], "guid");
 
-    fmi2Component (*Instantiate)(fmi2String, int, fmi2String, fmi2String, const fmi2CallbackFunctions *,
-                                 fmi2Boolean, fmi2Boolean) = sym("fmi2Instantiate");
-    void (*FreeInstance)(fmi2Component) = sym("fmi2FreeInstance");
-    fmi2Status (*SetDebugLogging)(fmi2Component, fmi2Boolean, size_t, const fmi2String *) = sym("fmi2SetDebugLogging");
-    fmi2Status (*SetupExperiment)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) =
-        sym("fmi2SetupExperiment");
-    fmi2Status (*EnterInit)(fmi2Component) = sym("fmi2EnterInitializationMode");
-    fmi2Status (*ExitInit)(fmi2Component) = sym("fmi2ExitInitializationMode");
-    fmi2Status (*Terminate)(fmi2Component) = sym("fmi2Terminate");
-    fmi2Status (*Reset)(fmi2Component) = sym("fmi2Reset");
-    fmi2Status (*GetReal)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Real *) = sym("fmi2GetReal");
-    fmi2Status (*SetReal)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Real *) = sym("fmi2SetReal");
-    fmi2Status (*GetInteger)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Integer *) = sym("fmi2GetInteger");
-    fmi2Status (*GetBoolean)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Boolean *) = sym("fmi2GetBoolean");
-    fmi2Status (*GetString)(fmi2Component, const fmi2ValueReference *, size_t, fmi2String *) = sym("fmi2GetString");
-    fmi2Status (*GetFMUstate)(fmi2Component, fmi2FMUstate *) = sym("fmi2GetFMUstate");
-    fmi2Status (*SetFMUstate)(fmi2Component, fmi2FMUstate) = sym("fmi2SetFMUstate");
-    fmi2Status (*FreeFMUstate)(fmi2Component, fmi2FMUstate *) = sym("fmi2FreeFMUstate");
-    fmi2Status (*SerializedSize)(fmi2Component, fmi2FMUstate, size_t *) = sym("fmi2SerializedFMUstateSize");
-    fmi2Status (*Serialize)(fmi2Component, fmi2FMUstate, fmi2Byte *, size_t) = sym("fmi2SerializeFMUstate");
-    fmi2Status (*DeSerialize)(fmi2Component, const fmi2Byte *, size_t, fmi2FMUstate *) = sym("fmi2DeSerializeFMUstate");
-    fmi2Status (*DoStep)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) = sym("fmi2DoStep");
-    fmi2Status (*GetRealStatus)(fmi2Component, int, fmi2Real *) = sym("fmi2GetRealStatus");
-    fmi2Status (*GetBooleanStatus)(fmi2Component, int, fmi2Boolean *) = sym("fmi2GetBooleanStatus");
-
     /* A refused instantiation (wrong GUID) frees what it built. */
-    if (Instantiate("wrong", 1, "{not-this-fmu}", uri, &cb, 0, 1) != NULL) {
+    if (f.Instantiate("wrong", 1, "{not-this-fmu}", uri, &cb, 0, 1) != NULL) {
         fprintf(stderr, "lifecycle: a wrong GUID was accepted\n");
         failures++;
     }
 
-    c = Instantiate("leak", 1, guid, uri, &cb, 0, 1);
+    c = f.Instantiate("leak", 1, guid, uri, &cb, 0, 1);
     if (!c) {
         fprintf(stderr, "lifecycle: fmi2Instantiate failed\n");
         return 1;
     }
-    EXPECT(SetDebugLogging(c, 1, 0, NULL), fmi2OK);
-    EXPECT(SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-    EXPECT(EnterInit(c), fmi2OK);
+    EXPECT(f.SetDebugLogging(c, 1, 0, NULL), fmi2OK);
+    EXPECT(f.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+    EXPECT(f.EnterInitializationMode(c), fmi2OK);
     /* The aerobot: m_ZP, an output read in initialization mode, builds the initial state,
      * and a set of free_lift0 drops it. The others: their first input read and set. */
     vr = aerobot ? 220 : 1;
-    EXPECT(GetReal(c, &vr, 1, &x), fmi2OK);
+    EXPECT(f.GetReal(c, &vr, 1, &x), fmi2OK);
     vr = aerobot ? 171 : 1;
-    EXPECT(GetReal(c, &vr, 1, &x), fmi2OK);
-    EXPECT(SetReal(c, &vr, 1, &x), fmi2OK);
-    EXPECT(ExitInit(c), fmi2OK);
+    EXPECT(f.GetReal(c, &vr, 1, &x), fmi2OK);
+    EXPECT(f.SetReal(c, &vr, 1, &x), fmi2OK);
+    EXPECT(f.ExitInitializationMode(c), fmi2OK);
 
     for (k = 0; k < steps; k++) {
         double pump = k < steps / 3 ? 1.0 : 0.0, vent = k >= 2 * steps / 3 ? 1.0 : 0.0;
         fmi2ValueReference cmd[2] = {1, 2};
         double v[2] = {pump, vent};
         if (!aerobot) /* inputs 1 and 2 (the controller's z and dP_SP, the environment's z and lat) */
-            EXPECT(GetReal(c, cmd, 2, v), fmi2OK);
-        EXPECT(SetReal(c, cmd, 2, v), fmi2OK);
-        EXPECT(DoStep(c, t, 60.0, 1), fmi2OK);
+            EXPECT(f.GetReal(c, cmd, 2, v), fmi2OK);
+        EXPECT(f.SetReal(c, cmd, 2, v), fmi2OK);
+        EXPECT(f.DoStep(c, t, 60.0, 1), fmi2OK);
         t += 60.0;
         if (k == steps / 2) {
-            EXPECT(GetFMUstate(c, &s1), fmi2OK);
+            EXPECT(f.GetFMUstate(c, &s1), fmi2OK);
         }
     }
-    EXPECT(GetRealStatus(c, 2 /* fmi2LastSuccessfulTime */, &x), fmi2OK);
+    EXPECT(f.GetRealStatus(c, 2 /* fmi2LastSuccessfulTime */, &x), fmi2OK);
 
     /* States: overwrite s1 in place, serialize, deserialize, restore, continue. */
-    EXPECT(GetFMUstate(c, &s2), fmi2OK);
-    EXPECT(SetFMUstate(c, s1), fmi2OK);
-    EXPECT(GetFMUstate(c, &s1), fmi2OK);
-    EXPECT(SerializedSize(c, s2, &size), fmi2OK);
+    EXPECT(f.GetFMUstate(c, &s2), fmi2OK);
+    EXPECT(f.SetFMUstate(c, s1), fmi2OK);
+    EXPECT(f.GetFMUstate(c, &s1), fmi2OK);
+    EXPECT(f.SerializedFMUstateSize(c, s2, &size), fmi2OK);
     bytes = malloc(size);
-    EXPECT(Serialize(c, s2, bytes, size), fmi2OK);
-    EXPECT(DeSerialize(c, bytes, size, &s3), fmi2OK);
-    EXPECT(SetFMUstate(c, s3), fmi2OK);
-    EXPECT(DoStep(c, t, 60.0, 0), fmi2OK);
+    EXPECT(f.SerializeFMUstate(c, s2, bytes, size), fmi2OK);
+    EXPECT(f.DeSerializeFMUstate(c, bytes, size, &s3), fmi2OK);
+    EXPECT(f.SetFMUstate(c, s3), fmi2OK);
+    EXPECT(f.DoStep(c, t, 60.0, 0), fmi2OK);
     t += 60.0;
     corrupt = bytes;
-    EXPECT(FreeFMUstate(c, &s1), fmi2OK);
-    EXPECT(FreeFMUstate(c, &s2), fmi2OK);
-    EXPECT(FreeFMUstate(c, &s3), fmi2OK);
+    EXPECT(f.FreeFMUstate(c, &s1), fmi2OK);
+    EXPECT(f.FreeFMUstate(c, &s2), fmi2OK);
+    EXPECT(f.FreeFMUstate(c, &s3), fmi2OK);
     /* Left for fmi2FreeInstance. */
-    EXPECT(GetFMUstate(c, &leftover), fmi2OK);
+    EXPECT(f.GetFMUstate(c, &leftover), fmi2OK);
 
     {
         fmi2Boolean term = 0;
-        EXPECT(GetBooleanStatus(c, 3 /* fmi2Terminated */, &term), fmi2OK);
+        EXPECT(f.GetBooleanStatus(c, 3 /* fmi2Terminated */, &term), fmi2OK);
     }
-    EXPECT(Terminate(c), fmi2OK);
+    EXPECT(f.Terminate(c), fmi2OK);
 
     /* Reset drops the simulation; a second setup and initialization mode on the same
      * instance (not a second initialization: it would only repeat the first's shape
      * table, a second of native time and a minute under valgrind). */
-    EXPECT(Reset(c), fmi2OK);
-    EXPECT(SetupExperiment(c, 1, 1e-6, 0.0, 1, 600.0), fmi2OK);
-    EXPECT(EnterInit(c), fmi2OK);
+    EXPECT(f.Reset(c), fmi2OK);
+    EXPECT(f.SetupExperiment(c, 1, 1e-6, 0.0, 1, 600.0), fmi2OK);
+    EXPECT(f.EnterInitializationMode(c), fmi2OK);
     vr = aerobot ? 171 : 1;
     if (aerobot)
         x = 0.3;
     else
-        EXPECT(GetReal(c, &vr, 1, &x), fmi2OK);
-    EXPECT(SetReal(c, &vr, 1, &x), fmi2OK);
+        EXPECT(f.GetReal(c, &vr, 1, &x), fmi2OK);
+    EXPECT(f.SetReal(c, &vr, 1, &x), fmi2OK);
 
     /* The refusals, each answered with fmi2Error (a message allocated, logged, freed),
      * which puts the instance in the error state: fmi2Reset after each. */
-    EXPECT(Reset(c), fmi2OK);
-    EXPECT(DoStep(c, 0.0, 60.0, 1), fmi2Error); /* before initialization */
-    EXPECT(Reset(c), fmi2OK);
+    EXPECT(f.Reset(c), fmi2OK);
+    EXPECT(f.DoStep(c, 0.0, 60.0, 1), fmi2Error); /* before initialization */
+    EXPECT(f.Reset(c), fmi2OK);
     /* Every value reference up to 400, each base type: the unknown ones and the type
      * mismatches are refused. */
     for (vr = 0; vr < 400; vr++) {
         fmi2Integer i;
         fmi2Boolean b;
         fmi2String str;
-        if (GetReal(c, &vr, 1, &x) != fmi2OK) EXPECT(Reset(c), fmi2OK);
-        if (GetInteger(c, &vr, 1, &i) != fmi2OK) EXPECT(Reset(c), fmi2OK);
-        if (GetBoolean(c, &vr, 1, &b) != fmi2OK) EXPECT(Reset(c), fmi2OK);
-        if (GetString(c, &vr, 1, &str) != fmi2OK) EXPECT(Reset(c), fmi2OK);
+        if (f.GetReal(c, &vr, 1, &x) != fmi2OK) EXPECT(f.Reset(c), fmi2OK);
+        if (f.GetInteger(c, &vr, 1, &i) != fmi2OK) EXPECT(f.Reset(c), fmi2OK);
+        if (f.GetBoolean(c, &vr, 1, &b) != fmi2OK) EXPECT(f.Reset(c), fmi2OK);
+        if (f.GetString(c, &vr, 1, &str) != fmi2OK) EXPECT(f.Reset(c), fmi2OK);
     }
     /* Corrupt and truncated bytes are refused. */
     corrupt[size / 2] ^= 0x55;
-    EXPECT(DeSerialize(c, corrupt, size, &s3), fmi2Error);
-    EXPECT(Reset(c), fmi2OK);
-    EXPECT(DeSerialize(c, corrupt, size / 3, &s3), fmi2Error);
+    EXPECT(f.DeSerializeFMUstate(c, corrupt, size, &s3), fmi2Error);
+    EXPECT(f.Reset(c), fmi2OK);
+    EXPECT(f.DeSerializeFMUstate(c, corrupt, size / 3, &s3), fmi2Error);
     free(corrupt);
-    FreeInstance(c);
+    f.FreeInstance(c);
 
     /* Unloaded and loaded again (as an importer that closes one FMU and opens the next
      * does): the process-wide caches (each resource folder's design point and GUID, the
      * shape tables, the value-reference index) are released when the library is unloaded,
      * so a load leaves nothing behind. A second instance of the new load checks it works. */
     {
-        if (dlclose(lib) != 0) {
-            fprintf(stderr, "lifecycle: dlclose: %s\n", dlerror());
-            failures++;
-        }
-        lib = dlopen(so, RTLD_NOW | RTLD_LOCAL);
-        if (!lib) {
-            fprintf(stderr, "lifecycle: dlopen again: %s\n", dlerror());
-            return 1;
-        }
-        Instantiate = sym("fmi2Instantiate");
-        FreeInstance = sym("fmi2FreeInstance");
-        c = Instantiate("again", 1, guid, uri, &cb, 0, 1);
+        if (!fmu_unload(&f)) failures++;
+        if (!fmu_load(&f, so)) return 1;
+        c = f.Instantiate("again", 1, guid, uri, &cb, 0, 1);
         if (!c) {
             fprintf(stderr, "lifecycle: fmi2Instantiate after a reload failed\n");
             failures++;
         } else {
-            FreeInstance(c);
+            f.FreeInstance(c);
         }
-        if (dlclose(lib) != 0) {
-            fprintf(stderr, "lifecycle: dlclose: %s\n", dlerror());
-            failures++;
-        }
+        if (!fmu_unload(&f)) failures++;
     }
     free(guid);
     free(id);
-    fprintf(stderr, "lifecycle: %s: %d steps, %lu log calls, %d failures\n", argv[1], steps, log_calls, failures);
+    fprintf(stderr, "lifecycle: %s: %d steps, %lu log calls, %d failures\n", argv[1], steps, fmu_log_calls, failures);
     return failures ? 1 : 0;
 }
