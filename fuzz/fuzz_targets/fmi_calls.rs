@@ -210,17 +210,9 @@ unsafe fn run(w: &mut World, op: Op) {
             }
             Op::Terminate(h) => status_ok(fmi2Terminate(w.handle(h)), "fmi2Terminate"),
             Op::Reset(h) => status_ok(fmi2Reset(w.handle(h)), "fmi2Reset"),
-            Op::Get {
-                h,
-                ty,
-                vrs,
-                vr_null,
-                values,
-            } => {
-                let c = w.handle(h);
-                let Call { vr, n, nvr, given } = Call::of(&vrs, values, vr_null);
-                let vrp = if vr_null { null() } else { vr.as_ptr() };
-                let st = match ty {
+            Op::Get(a) => {
+                let Call { c, vrp, n, nvr, given, .. } = Call::of(w, &a);
+                let st = match a.ty {
                     Ty::Real => {
                         let mut v = vec![0.0f64; n];
                         let st = fmi2GetReal(
@@ -263,21 +255,9 @@ unsafe fn run(w: &mut World, op: Op) {
                 };
                 status_ok(st, "fmi2Get*");
             }
-            Op::Set {
-                h,
-                ty,
-                vrs,
-                vr_null,
-                values,
-                reals,
-                ints,
-                strings,
-                long_string,
-            } => {
-                let c = w.handle(h);
-                let Call { vr, n, nvr, given } = Call::of(&vrs, values, vr_null);
-                let vrp = if vr_null { null() } else { vr.as_ptr() };
-                let st = match ty {
+            Op::Set { access, reals, ints, strings, long_string } => {
+                let Call { c, vr, vrp, n, nvr, given } = Call::of(w, &access);
+                let st = match access.ty {
                     Ty::Real => {
                         let mut v: Vec<f64> = (0..n)
                             .map(|k| reals.get(k).copied().unwrap_or(0.5))
@@ -336,17 +316,11 @@ unsafe fn run(w: &mut World, op: Op) {
             }
             Op::GetFmuState { h, into } => {
                 let c = w.handle(h);
-                match into {
-                    None => status_ok(fmi2GetFMUstate(c, null_mut()), "fmi2GetFMUstate(NULL)"),
-                    Some(sr) => {
-                        let mut s = w.state(sr);
-                        let before = s;
-                        let st = fmi2GetFMUstate(c, &mut s);
-                        status_ok(st, "fmi2GetFMUstate");
-                        if st == fmi2OK && before.is_null() {
-                            let owner = w.slot_of(c).expect("only an instance hands out states");
-                            w.states.push((s, owner));
-                        }
+                let names = ["fmi2GetFMUstate(NULL)", "fmi2GetFMUstate"];
+                if let Some((before, s)) = w.state_call(c, into, fmi2GetFMUstate, names) {
+                    if before.is_null() {
+                        let owner = w.slot_of(c).expect("only an instance hands out states");
+                        w.states.push((s, owner));
                     }
                 }
             }
@@ -355,17 +329,11 @@ unsafe fn run(w: &mut World, op: Op) {
             }
             Op::FreeFmuState { h, s } => {
                 let c = w.handle(h);
-                match s {
-                    None => status_ok(fmi2FreeFMUstate(c, null_mut()), "fmi2FreeFMUstate(NULL)"),
-                    Some(sr) => {
-                        let mut p = w.state(sr);
-                        let before = p;
-                        let st = fmi2FreeFMUstate(c, &mut p);
-                        status_ok(st, "fmi2FreeFMUstate");
-                        if st == fmi2OK && !before.is_null() {
-                            assert!(p.is_null(), "fmi2FreeFMUstate must set the handle to NULL");
-                            w.states.retain(|x| x.0 != before);
-                        }
+                let names = ["fmi2FreeFMUstate(NULL)", "fmi2FreeFMUstate"];
+                if let Some((before, p)) = w.state_call(c, s, fmi2FreeFMUstate, names) {
+                    if !before.is_null() {
+                        assert!(p.is_null(), "fmi2FreeFMUstate must set the handle to NULL");
+                        w.states.retain(|x| x.0 != before);
                     }
                 }
             }

@@ -1,12 +1,12 @@
 //! The harness of fmi_calls: its view of the instances and states, the arguments of a
 //! get/set call, and the checks of every returned status.
 
-use std::ffi::CString;
-use std::ptr::null_mut;
+use std::ffi::{c_void, CString};
+use std::ptr::{null, null_mut};
 
 use aerobot_fuzz::*;
 
-use crate::input::{Array, Handle, StateRef, Vr};
+use crate::input::{Access, Array, Handle, Ref, StateRef, Vr};
 
 /// The harness's view: instance slots with the states each handed out.
 pub struct World {
@@ -31,25 +31,29 @@ pub fn reached(what: &'static str) {
     }
 }
 
-/// The arguments of one fmi2Get*/fmi2Set* call: the value references, the length of the
-/// values array (0 when it is NULL) and the count `nvr` passed (with a NULL reference
-/// array, the fuzzed length, so that a dangling length reaches the FMU).
+/// The arguments of one fmi2Get*/fmi2Set* call: the instance, the value references and the
+/// array passed for them (NULL, or `vr`'s buffer, which stays where it is when `vr` moves),
+/// the length of the values array (0 when it is NULL) and the count `nvr` passed (with a
+/// NULL reference array, the fuzzed length, so that a dangling length reaches the FMU).
 pub struct Call {
+    pub c: fmi2Component,
     pub vr: Vec<u32>,
+    pub vrp: *const u32,
     pub n: usize,
     pub nvr: usize,
     pub given: bool,
 }
 
 impl Call {
-    pub fn of(vrs: &[Vr], values: Array, vr_null: bool) -> Self {
-        let vr: Vec<u32> = vrs.iter().map(|&v| World::vr(v)).collect();
-        let (n, len) = match values {
+    pub fn of(w: &World, a: &Access) -> Self {
+        let vr: Vec<u32> = a.vrs.iter().map(|&v| World::vr(v)).collect();
+        let (n, len) = match a.values {
             Array::Given { n, len } => (n.min(64) as usize, (len as usize).min(n.min(64) as usize)),
             Array::Null(l) => (0, l as usize),
         };
-        let nvr = if vr_null { len } else { len.min(vr.len()) };
-        Call { vr, n, nvr, given: matches!(values, Array::Given { .. }) }
+        let nvr = if a.vr_null { len } else { len.min(vr.len()) };
+        let vrp = if a.vr_null { null() } else { vr.as_ptr() };
+        Call { c: w.handle(a.h), vr, vrp, n, nvr, given: matches!(a.values, Array::Given { .. }) }
     }
 }
 
@@ -71,26 +75,42 @@ pub fn cstring(b: &[u8]) -> CString {
 }
 
 impl World {
-    pub fn handle(&self, h: Handle) -> fmi2Component {
-        match h {
-            Handle::Slot(i) if !self.slots.is_empty() => {
-                self.slots[i as usize % self.slots.len()].0
-            }
-            Handle::Slot(_) | Handle::Null => null_mut(),
-            Handle::Foreign => self.foreign.as_ptr() as fmi2Component,
+    /// The pointer a fuzzed reference stands for among `held` (the slots or the states).
+    fn pick<T>(&self, r: Ref, held: &[(*mut c_void, T)]) -> *mut c_void {
+        match r {
+            Ref::Slot(i) if !held.is_empty() => held[i as usize % held.len()].0,
+            Ref::Slot(_) | Ref::Null => null_mut(),
+            Ref::Foreign => self.foreign.as_ptr() as *mut c_void,
         }
+    }
+    pub fn handle(&self, h: Handle) -> fmi2Component {
+        self.pick(h, &self.slots)
     }
     pub fn slot_of(&self, c: fmi2Component) -> Option<usize> {
         self.slots.iter().position(|s| s.0 == c)
     }
     pub fn state(&self, s: StateRef) -> fmi2FMUstate {
-        match s {
-            StateRef::Slot(i) if !self.states.is_empty() => {
-                self.states[i as usize % self.states.len()].0
-            }
-            StateRef::Slot(_) | StateRef::Null => null_mut(),
-            StateRef::Foreign => self.foreign.as_ptr() as fmi2FMUstate,
-        }
+        self.pick(s, &self.states)
+    }
+    /// fmi2GetFMUstate or fmi2FreeFMUstate, with NULL for the state pointer (`s` None) or
+    /// with a pointer to the fuzzed state; the state before and after a call that returned
+    /// fmi2OK. `names`: the call with NULL and with a state, for status_ok.
+    pub unsafe fn state_call(
+        &self,
+        c: fmi2Component,
+        s: Option<StateRef>,
+        call: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
+        names: [&'static str; 2],
+    ) -> Option<(fmi2FMUstate, fmi2FMUstate)> {
+        let Some(s) = s else {
+            status_ok(unsafe { call(c, null_mut()) }, names[0]);
+            return None;
+        };
+        let before = self.state(s);
+        let mut after = before;
+        let st = unsafe { call(c, &mut after) };
+        status_ok(st, names[1]);
+        (st == fmi2OK).then_some((before, after))
     }
     pub fn vr(v: Vr) -> u32 {
         match v {

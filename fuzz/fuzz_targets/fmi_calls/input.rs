@@ -3,20 +3,19 @@
 
 use arbitrary::Arbitrary;
 
+/// A fuzzed pointer to an instance or to an FMU state: the n-th the harness holds (modulo
+/// their number), NULL, or a pointer to memory that is neither (the harness's own buffer).
 #[derive(Arbitrary, Debug, Clone, Copy)]
-pub enum Handle {
+pub enum Ref {
     Slot(u8),
     Null,
-    /// A pointer to memory that is not an instance (the harness's own buffer).
     Foreign,
 }
 
-#[derive(Arbitrary, Debug, Clone, Copy)]
-pub enum StateRef {
-    Slot(u8),
-    Null,
-    Foreign,
-}
+/// An instance argument.
+pub type Handle = Ref;
+/// An FMU state argument.
+pub type StateRef = Ref;
 
 #[derive(Arbitrary, Debug, Clone, Copy)]
 pub enum Vr {
@@ -74,19 +73,9 @@ pub enum Op {
     ExitInitializationMode(Handle),
     Terminate(Handle),
     Reset(Handle),
-    Get {
-        h: Handle,
-        ty: Ty,
-        vrs: Vec<Vr>,
-        vr_null: bool,
-        values: Array,
-    },
+    Get(Access),
     Set {
-        h: Handle,
-        ty: Ty,
-        vrs: Vec<Vr>,
-        vr_null: bool,
-        values: Array,
+        access: Access,
         reals: Vec<f64>,
         ints: Vec<i32>,
         strings: Vec<Vec<u8>>,
@@ -148,6 +137,17 @@ pub enum Op {
         null_value: bool,
         ty: u8,
     },
+}
+
+/// The arguments every fmi2Get*/fmi2Set* call has: the instance, the type, the value
+/// references (or NULL) and the values array.
+#[derive(Arbitrary, Debug)]
+pub struct Access {
+    pub h: Handle,
+    pub ty: Ty,
+    pub vrs: Vec<Vr>,
+    pub vr_null: bool,
+    pub values: Array,
 }
 
 #[derive(Arbitrary, Debug)]
