@@ -6,7 +6,7 @@ use std::process::Command;
 
 use crate::aerobot::{contents, model_doc_files, CRATE_NAME, DEFAULT_BUILDS, PACKAGE};
 use crate::environment;
-use crate::package::{platform, write_fmu};
+use crate::package::{platform, write_fmu_reporting};
 use crate::platform::{BuildError, GLIBC_BASELINE, LINUX64, PLATFORMS};
 
 pub const USAGE: &str = "\
@@ -185,16 +185,7 @@ pub fn package_preset_text(
     let table = crate::bake::shape_table(text).map_err(|e| format!("{source}: {e}"))?;
     c.resources.insert(crate::bake::SHAPE_TABLE_FILE.to_string(), table);
     c.extra = extra;
-    let size = write_fmu(&c, out)?;
-    let line = format!(
-        "wrote {} ({size} bytes; {} variables; GUID {}; from {source}; binaries {})",
-        out.display(),
-        c.model_description.variables.len(),
-        c.model_description.guid,
-        binaries.keys().cloned().collect::<Vec<_>>().join(", ")
-    );
-    println!("{line}");
-    Ok(line)
+    write_fmu_reporting(&c, out, source)
 }
 
 /// Runs fmu-build with these arguments.

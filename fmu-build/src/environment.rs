@@ -13,7 +13,7 @@ use environment_variables::{description, nevada, parse_preset, variables, Preset
 use model_description::Causality;
 
 use crate::docs::{index_html, start_text, DesignPoint};
-use crate::package::{write_fmu, FmuContents};
+use crate::package::{write_fmu_reporting, FmuContents};
 
 /// The FMUs written with no arguments: preset (relative to the repository root; `None` for
 /// the built-in defaults) -> file name in `<target>/fmu/`.
@@ -103,17 +103,7 @@ pub fn package_all(
         let mut c =
             contents(text.as_deref(), binaries.clone(), &sections).map_err(|e| format!("{from}: {e}"))?;
         c.extra = crate::reference::extra_files(root, file.trim_end_matches(".fmu"))?;
-        let out = target.join("fmu").join(file);
-        let size = write_fmu(&c, &out)?;
-        let line = format!(
-            "wrote {} ({size} bytes; {} variables; GUID {}; from {from}; binaries {})",
-            out.display(),
-            c.model_description.variables.len(),
-            c.model_description.guid,
-            binaries.keys().cloned().collect::<Vec<_>>().join(", ")
-        );
-        println!("{line}");
-        lines.push(line);
+        lines.push(write_fmu_reporting(&c, &target.join("fmu").join(file), from)?);
     }
     Ok(lines)
 }

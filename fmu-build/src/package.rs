@@ -156,15 +156,37 @@ pub fn zip_bytes(files: &BTreeMap<String, Vec<u8>>) -> Result<Vec<u8>, String> {
     Ok(zip.finish().map_err(err)?.into_inner())
 }
 
-/// Writes the FMU to `out` (through a temporary file renamed into place, so a reader
-/// never sees half an archive). Returns the archive's size in bytes.
+/// Writes the FMU to `out`. Returns the archive's size in bytes.
 pub fn write_fmu(c: &FmuContents, out: &Path) -> Result<u64, String> {
-    let bytes = zip_bytes(&archive_files(c)?)?;
+    write_zip(&archive_files(c)?, out)
+}
+
+/// Writes the reproducible zip of `files` to `out` (an FMU or an SSP) through a temporary
+/// file renamed into place, so a reader never sees half an archive. Returns its size in bytes.
+pub fn write_zip(files: &BTreeMap<String, Vec<u8>>, out: &Path) -> Result<u64, String> {
+    let bytes = zip_bytes(files)?;
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let tmp = out.with_extension("fmu.part");
-    std::fs::write(&tmp, &bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut tmp = out.as_os_str().to_owned();
+    tmp.push(".part");
+    let tmp = Path::new(&tmp);
+    std::fs::write(tmp, &bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
     Ok(bytes.len() as u64)
+}
+
+/// Writes the FMU to `out` and prints and returns the line that says so (`from` names what
+/// it was built from).
+pub fn write_fmu_reporting(c: &FmuContents, out: &Path, from: &str) -> Result<String, String> {
+    let size = write_fmu(c, out)?;
+    let line = format!(
+        "wrote {} ({size} bytes; {} variables; GUID {}; from {from}; binaries {})",
+        out.display(),
+        c.model_description.variables.len(),
+        c.model_description.guid,
+        c.binaries.keys().cloned().collect::<Vec<_>>().join(", ")
+    );
+    println!("{line}");
+    Ok(line)
 }

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use model_description::xml::{escape, real};
 
-use crate::package::zip_bytes;
+use crate::package::write_zip;
 
 /// A variable of an FMU as its modelDescription.xml declares it.
 #[derive(Clone, Debug, PartialEq)]
@@ -343,14 +343,7 @@ pub fn archive_files(system: &System) -> Result<BTreeMap<String, Vec<u8>>, Strin
 /// Writes `system` to `out` (reproducible bytes, through a temporary file renamed into
 /// place). Returns the size in bytes.
 pub fn write_ssp(system: &System, out: &Path) -> Result<u64, String> {
-    let bytes = zip_bytes(&archive_files(system)?)?;
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    let tmp = out.with_extension("ssp.part");
-    std::fs::write(&tmp, &bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
-    Ok(bytes.len() as u64)
+    write_zip(&archive_files(system)?, out)
 }
 
 // --- the systems fmu-build writes ------------------------------------------------------
