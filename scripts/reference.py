@@ -83,19 +83,25 @@ def settings_for(stem: str, md, old: dict | None) -> dict:
     }
 
 
+def simulate(fmu: Path, settings: dict):
+    """fmpy's simulate_fmu of `fmu` as a reference's settings define it: the run that writes
+    the reference here and the one tests/e2e/test_reference.py compares with it."""
+    return simulate_fmu(
+        str(fmu),
+        start_time=settings["start_time"],
+        stop_time=settings["stop_time"],
+        output_interval=settings["output_interval"],
+        relative_tolerance=settings["relative_tolerance"],
+        output=settings["outputs"],
+    )
+
+
 def write(stem: str, fmu: Path) -> tuple[Path, Path]:
     md = read_model_description(str(fmu))
     settings_path = REFERENCE_DIR / f"{stem}_settings.json"
     old = json.loads(settings_path.read_text()) if settings_path.exists() else None
     s = settings_for(stem, md, old)
-    result = simulate_fmu(
-        str(fmu),
-        start_time=s["start_time"],
-        stop_time=s["stop_time"],
-        output_interval=s["output_interval"],
-        relative_tolerance=s["relative_tolerance"],
-        output=s["outputs"],
-    )
+    result = simulate(fmu, s)
     types = {v.name: v.type for v in md.modelVariables}
     lines = [",".join(["time", *s["outputs"]])]
     for row in result:

@@ -15,15 +15,19 @@ import csv
 import io
 import json
 import posixpath
+import sys
 import xml.etree.ElementTree as ET
 import zipfile
 
 import fmpy
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import read_model_description
 
-from conftest import FMU_DIR
+from conftest import FMU_DIR, ROOT
+
+sys.path.insert(0, str(ROOT / "scripts"))
+from reference import simulate  # noqa: E402 (the run that wrote the references)
 
 FMUS = ["aerobot", "aerobot-venus", "environment", "environment-venus", "controller"]
 LS = "extra/org.fmi-standard.fmi-ls-ref/"
@@ -120,14 +124,7 @@ def test_fmu_reproduces_its_reference_to_the_bit(stem):
     missing = sorted(set(outputs) - set(settings["outputs"]))
     assert not missing, f"{path.name}: outputs without a reference: {missing}. {REGENERATE}"
 
-    result = simulate_fmu(
-        str(path),
-        start_time=settings["start_time"],
-        stop_time=settings["stop_time"],
-        output_interval=settings["output_interval"],
-        relative_tolerance=settings["relative_tolerance"],
-        output=settings["outputs"],
-    )
+    result = simulate(path, settings)
     types = {v.name: v.type for v in md.modelVariables}
     reference = columns(header, rows, types)
     message = compare(reference, result, path.name)
