@@ -11,7 +11,9 @@ from __future__ import annotations
 import math
 import os
 import re
+import threading
 import zipfile
+from concurrent.futures import ThreadPoolExecutor
 from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p, cast, string_at
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,6 +41,7 @@ NEVADA_FMU = FMU_DIR / "aerobot.fmu"
 VENUS_FMU = FMU_DIR / "aerobot-venus.fmu"
 ENVIRONMENT_FMU = FMU_DIR / "environment.fmu"
 ENVIRONMENT_VENUS_FMU = FMU_DIR / "environment-venus.fmu"
+CONTROLLER_FMU = FMU_DIR / "controller.fmu"
 
 STATUS = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
 fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal = range(5)
@@ -107,24 +110,21 @@ def _load(path: Path, tmp_path_factory) -> Fmu:
                variables={v.name: v for v in md.modelVariables})
 
 
-@pytest.fixture(scope="session")
-def nevada(tmp_path_factory) -> Fmu:
-    return _load(NEVADA_FMU, tmp_path_factory)
+def fmu_fixture(path: Path):
+    """A session fixture of the FMU at `path`, extracted once."""
+
+    @pytest.fixture(scope="session")
+    def fixture(tmp_path_factory) -> Fmu:
+        return _load(path, tmp_path_factory)
+
+    return fixture
 
 
-@pytest.fixture(scope="session")
-def venus(tmp_path_factory) -> Fmu:
-    return _load(VENUS_FMU, tmp_path_factory)
-
-
-@pytest.fixture(scope="session")
-def environment(tmp_path_factory) -> Fmu:
-    return _load(ENVIRONMENT_FMU, tmp_path_factory)
-
-
-@pytest.fixture(scope="session")
-def environment_venus(tmp_path_factory) -> Fmu:
-    return _load(ENVIRONMENT_VENUS_FMU, tmp_path_factory)
+nevada = fmu_fixture(NEVADA_FMU)
+venus = fmu_fixture(VENUS_FMU)
+environment = fmu_fixture(ENVIRONMENT_FMU)
+environment_venus = fmu_fixture(ENVIRONMENT_VENUS_FMU)
+controller = fmu_fixture(CONTROLLER_FMU)
 
 
 # --- one FMU instance through fmpy's low-level API ------------------------------------------
@@ -285,6 +285,40 @@ class Instance:
         except FMICallException:
             pass
         self.slave.freeInstance()
+
+    # `with Instance(fmu) as inst:` frees the instance however the block ends
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.free()
+
+
+def in_threads(fmu: Fmu, fly, args: list) -> list:
+    """fly(inst, arg) for each arg, each on a fresh instance in a thread of its own, all
+    started at once (as container FMUs and parallel masters do); the instances are freed."""
+    instances = [Instance(fmu, name=f"thread-{k}") for k in range(len(args))]
+    barrier = threading.Barrier(len(instances))
+
+    def go(inst, arg):
+        barrier.wait()
+        return fly(inst, arg)
+
+    try:
+        with ThreadPoolExecutor(max_workers=len(instances)) as pool:
+            return list(pool.map(go, instances, args))
+    finally:
+        for inst in instances:
+            inst.free()
+
+
+def on_a_new_thread(call):
+    """call() on a thread of its own (an instance carried on by another thread); its result."""
+    out = {}
+    th = threading.Thread(target=lambda: out.update(result=call()))
+    th.start()
+    th.join()
+    return out["result"]
 
 
 def grid(t_end: float, dt: float) -> np.ndarray:

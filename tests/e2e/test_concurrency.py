@@ -4,21 +4,13 @@ test_instance_moved_between_threads_mid_run) and the layer's in src/fmi2/tests/f
 (instances_run_concurrently_and_move_between_threads): instances stepped at the same time
 in threads give the sequential runs' numbers bit for bit, and an instance continued on
 another thread mid-run gives the run of one thread."""
-import threading
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 import pytest
 
-from conftest import FMU_DIR, Instance, _load
+from conftest import Instance, in_threads, on_a_new_thread
 
 DT = 60.0
 T_END = 3600.0
-
-
-@pytest.fixture(scope="module")
-def controller(tmp_path_factory):
-    return _load(FMU_DIR / "controller.fmu", tmp_path_factory)
 
 
 def drive(fmu, k):
@@ -44,12 +36,9 @@ def fly(inst, u, t0=0.0, t_end=T_END):
 
 
 def sequential(fmu, k):
-    inst = Instance(fmu, name=f"seq-{k}")
-    try:
+    with Instance(fmu, name=f"seq-{k}") as inst:
         inst.initialize(inputs=drive(fmu, k)(0.0))
         return fly(inst, drive(fmu, k))
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("which", ["environment", "environment_venus", "controller"])
@@ -57,20 +46,12 @@ def test_instances_in_threads_equal_sequential_runs(which, request):
     fmu = request.getfixturevalue(which)
     runs = range(4)
     seq = [sequential(fmu, k) for k in runs]
-    instances = [Instance(fmu, name=f"thread-{k}") for k in runs]
-    barrier = threading.Barrier(len(instances))
 
     def go(inst, k):
-        barrier.wait()
         inst.initialize(inputs=drive(fmu, k)(0.0))
         return fly(inst, drive(fmu, k))
 
-    try:
-        with ThreadPoolExecutor(max_workers=len(instances)) as pool:
-            par = list(pool.map(go, instances, runs))
-    finally:
-        for inst in instances:
-            inst.free()
+    par = in_threads(fmu, go, list(runs))
     for k, a, b in zip(runs, seq, par):
         assert a.shape == b.shape and np.array_equal(a, b), f"{which} run {k} differs in a thread"
 
@@ -86,11 +67,7 @@ def test_an_instance_moved_between_threads_mid_run(which, request):
         inst.initialize(inputs=u(0.0))
         chunk = T_END / 6
         for j in range(6):  # each chunk on a new thread
-            out = {}
-            th = threading.Thread(target=lambda: out.update(r=fly(inst, u, j * chunk, chunk)))
-            th.start()
-            th.join()
-            chunks.append(out["r"])
+            chunks.append(on_a_new_thread(lambda: fly(inst, u, j * chunk, chunk)))
     finally:
         inst.free()
     assert np.array_equal(np.concatenate(chunks), ref)

@@ -15,7 +15,7 @@ import pytest
 from elftools.elf.elffile import ELFFile
 from fmpy.validation import validate_fmu
 
-from conftest import NEVADA_FMU, VENUS_FMU, Instance
+from conftest import Instance
 
 BIN = Path(sys.executable).parent
 
@@ -73,17 +73,19 @@ NEVADA_STARTS = {
     "free_lift0": 0.42,
 }
 
-FMUS = [pytest.param(NEVADA_FMU, id="nevada"), pytest.param(VENUS_FMU, id="venus")]
-
 
 @pytest.fixture(params=["nevada", "venus"])
 def anyfmu(request):
     return request.getfixturevalue(request.param)
 
 
-@pytest.mark.parametrize("path", FMUS)
-def test_fmpy_validate_reports_no_problems(path, nevada, venus):
-    # (the fixtures make sure the file exists)
+# Every FMU of the build, by its session fixture (which makes sure the file exists).
+EVERY_FMU = ["nevada", "venus", "environment", "environment_venus", "controller"]
+
+
+@pytest.mark.parametrize("which", EVERY_FMU)
+def test_fmpy_validate_reports_no_problems(which, request):
+    path = request.getfixturevalue(which).path
     assert validate_fmu(str(path)) == []
     cli = subprocess.run([str(BIN / "fmpy"), "validate", str(path)],
                          capture_output=True, text=True, timeout=120)
@@ -91,8 +93,9 @@ def test_fmpy_validate_reports_no_problems(path, nevada, venus):
     assert "No problems found" in cli.stdout
 
 
-@pytest.mark.parametrize("path", FMUS)
-def test_fmutool_check_exits_0(path, nevada, venus):
+@pytest.mark.parametrize("which", EVERY_FMU)
+def test_fmutool_check_exits_0(which, request):
+    path = request.getfixturevalue(which).path
     cli = subprocess.run([str(BIN / "fmutool"), "-input", str(path), "-check"],
                          capture_output=True, text=True, timeout=120)
     out = cli.stdout + cli.stderr
@@ -218,8 +221,7 @@ def test_venus_preset(venus):
 
 def test_xml_start_values_are_what_the_binary_holds(anyfmu):
     """One source of truth: every start value in the XML is what fmi2Get returns."""
-    inst = Instance(anyfmu)
-    try:
+    with Instance(anyfmu) as inst:
         inst.slave.setupExperiment(startTime=0.0)
         inst.slave.enterInitializationMode()
         wrong = []
@@ -230,13 +232,10 @@ def test_xml_start_values_are_what_the_binary_holds(anyfmu):
             if got != want:
                 wrong.append(f"{v.name} (vr {v.valueReference}): binary {got!r}, XML {want!r}")
         assert not wrong, "\n".join(wrong)
-    finally:
-        inst.free()
 
 
 def test_platform_version_and_debug_logging(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         assert inst.slave.getTypesPlatform() == "default"
         assert inst.slave.getVersion() == "2.0"
         categories = [c for c in nevada.md.logCategories]
@@ -244,5 +243,3 @@ def test_platform_version_and_debug_logging(nevada):
         inst.slave.setDebugLogging(True, names)   # raises on fmi2Error
         inst.slave.setDebugLogging(False, [])
         inst.slave.setDebugLogging(True, [])
-    finally:
-        inst.free()

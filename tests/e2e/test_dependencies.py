@@ -17,16 +17,15 @@ import zipfile
 import pytest
 
 from conftest import (
+    CONTROLLER_FMU,
     ENVIRONMENT_FMU,
     ENVIRONMENT_VENUS_FMU,
-    FMU_DIR,
     NEVADA_FMU,
     VENUS_FMU,
     Instance,
     _load,
 )
 
-CONTROLLER_FMU = FMU_DIR / "controller.fmu"
 ALL_FMUS = [NEVADA_FMU, VENUS_FMU, ENVIRONMENT_FMU, ENVIRONMENT_VENUS_FMU, CONTROLLER_FMU]
 
 
@@ -137,8 +136,7 @@ def test_aerobot_outputs_depend_on_no_input(path, config, tmp_path_factory):
     """With the built-in environment and with every environment input read (environment =
     inputs, external_atmosphere): no input is fed through to any output."""
     fmu = _load(path, tmp_path_factory)
-    inst = Instance(fmu)
-    try:
+    with Instance(fmu) as inst:
         params = {}
         if config == "inputs":
             params = {"environment": 2, "external_atmosphere": True}
@@ -162,16 +160,13 @@ def test_aerobot_outputs_depend_on_no_input(path, config, tmp_path_factory):
             inst.step(1.0)
         probe(inst, probes, observed)
         check(fmu, observed)
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("path", [ENVIRONMENT_FMU, ENVIRONMENT_VENUS_FMU], ids=lambda p: p.name)
 def test_environment_outputs_depend_on_no_input(path, tmp_path_factory):
     """The outputs are evaluated by doStep for the position set before it."""
     fmu = _load(path, tmp_path_factory)
-    inst = Instance(fmu, name="environment")
-    try:
+    with Instance(fmu, name="environment") as inst:
         inst.initialize()
         z, lat, lon = (inst.get(n) for n in ("z", "lat", "lon"))
         probes = {"z": [z - 500.0, z + 500.0], "lat": [lat - 2.0, lat + 3.0],
@@ -187,15 +182,13 @@ def test_environment_outputs_depend_on_no_input(path, tmp_path_factory):
         assert inst.get("P_atm") == before
         inst.step(600.0)
         assert inst.get("P_atm") < before
-    finally:
-        inst.free()
 
 
-def test_controller_feedthrough_matches_the_law(tmp_path_factory):
+def test_controller_feedthrough_matches_the_law(controller):
     """At a vent point and a pump point, before the first step and after steps (the rate
     estimate has a previous sample only then: z_rate is 0 before the first step, whatever
     z), the inputs that change each output are exactly those declared."""
-    fmu = _load(CONTROLLER_FMU, tmp_path_factory)
+    fmu = controller
     deadband, dp_min, dp_max = (fmu.start(n) for n in ("deadband", "dP_SP_min", "dP_SP_max"))
     z_target = 50_000.0
     dp = 0.5 * (dp_min + dp_max)
@@ -211,8 +204,7 @@ def test_controller_feedthrough_matches_the_law(tmp_path_factory):
             # across the SP gauge limits, which gate venting and pumping
             "dP_SP": [dp_min - 1.0, dp_max + 1.0, dp + 1.0],
         }
-        inst = Instance(fmu, name="controller")
-        try:
+        with Instance(fmu, name="controller") as inst:
             inst.initialize(inputs={"z": z, "dP_SP": dp, "z_target": z_target})
             assert inst.get("mode") == (1 if side < 0 else 2)
             before_first_step = {}
@@ -223,6 +215,4 @@ def test_controller_feedthrough_matches_the_law(tmp_path_factory):
             for _ in range(3):
                 inst.step(1.0)
             probe(inst, probes, observed)
-        finally:
-            inst.free()
     check(fmu, observed)

@@ -14,22 +14,16 @@ NIGHT = {"E_solar_direct": 0.0, "E_solar_up": 0.0}
 
 def test_the_fmus_ship_their_baked_shape_table(nevada, venus):
     for fmu in (nevada, venus):
-        inst = Instance(fmu)
-        try:
+        with Instance(fmu) as inst:
             assert any("baked shape table" in m and "loaded" in m for m in inst.messages()), inst.messages()
-        finally:
-            inst.free()
 
 
 def venus_night_hours(venus) -> dict[int, tuple[float, float]]:
     """Start neutral at every km 52-62, one hour at night: the altitude range of each."""
     out = {}
     for km in range(52, 63):
-        inst = Instance(venus).initialize({"z0": 1e3 * km, "free_lift0": 0.0}, NIGHT)
-        try:
+        with Instance(venus).initialize({"z0": 1e3 * km, "free_lift0": 0.0}, NIGHT) as inst:
             r = run(inst, 3600.0, 60.0, ["z"])
-        finally:
-            inst.free()
         assert np.all(np.isfinite(r["z"])), km
         out[km] = (float(r["z"].min()), float(r["z"].max()))
     return out
@@ -69,8 +63,7 @@ def test_a_vent_into_a_full_zp_raises_dp_zp_past_its_rating(nevada):
     names = ["dP_ZP", "dP_SP", "dP_SP_atm", "P_SP", "P_atm"]
     # 3 kg of free lift fill the ZP within the hour from the cold dawn (2 kg take 1.7 h in
     # the built-in environment's air of the day, docs/environment.md)
-    inst = Instance(nevada).initialize({"free_lift0": 3.0}, NIGHT)
-    try:
+    with Instance(nevada).initialize({"free_lift0": 3.0}, NIGHT) as inst:
         assert inst.get("dP_ZP") == 0.0 and inst.get("zp_overpressure") is False
         r = run(inst, 3600.0, 10.0, names)
         before = inst.get("dP_ZP")
@@ -81,8 +74,6 @@ def test_a_vent_into_a_full_zp_raises_dp_zp_past_its_rating(nevada):
         after = inst.get("dP_ZP")
         over = inst.get("zp_overpressure")
         warnings = [m for m in inst.messages() if "ZP superpressure above dP_ZP_max" in m]
-    finally:
-        inst.free()
     for res in (r, r2):
         assert np.allclose(res["dP_SP_atm"], res["P_SP"] - res["P_atm"])
     print(f"dP_ZP {before:.0f} Pa before the vent, {after:.0f} Pa after, rating {rating:.0f} Pa")
@@ -96,8 +87,7 @@ def test_shape_regime_follows_a_venus_vent_climb_from_the_necked_start(venus):
     started neutral at 52 km is necked; venting without stop it rises through the transition
     and the slack shapes to the full ZP at its ceiling, in that order, never a stand-in
     (docs/model-shape.md, "Transition")."""
-    inst = Instance(venus).initialize({"z0": 52_000.0, "free_lift0": 0.0}, {"vent_cmd": 1.0})
-    try:
+    with Instance(venus).initialize({"z0": 52_000.0, "free_lift0": 0.0}, {"vent_cmd": 1.0}) as inst:
         regimes = [inst.get("shape_regime")]
         t = 0.0
         while t < 12 * 3600.0:
@@ -105,8 +95,6 @@ def test_shape_regime_follows_a_venus_vent_climb_from_the_necked_start(venus):
             t += 60.0
             regimes.append(inst.get("shape_regime"))
         z = inst.get("z")
-    finally:
-        inst.free()
     order = [r for k, r in enumerate(regimes) if k == 0 or r != regimes[k - 1]]
     print("regimes in order:", order, "steps in each:", {r: regimes.count(r) for r in set(regimes)},
           f"z at 12 h {z:.0f} m")
@@ -114,8 +102,5 @@ def test_shape_regime_follows_a_venus_vent_climb_from_the_necked_start(venus):
 
 
 def test_shape_regime_of_the_nevada_default_start_is_slack(nevada):
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         assert inst.get("shape_regime") == 2
-    finally:
-        inst.free()

@@ -13,29 +13,20 @@ LAUNCH = 1300.0
 
 def test_the_instance_logs_its_environment_source(nevada):
     for env, words in [(1, "built-in Earth environment"), (2, "environment from the FMU inputs")]:
-        inst = Instance(nevada)
-        try:
+        with Instance(nevada) as inst:
             inst.initialize({"environment": env})
             assert any(words in m for m in inst.messages()), inst.messages()
-        finally:
-            inst.free()
 
 
 def test_start_utc_is_a_string_parameter_and_a_bad_one_is_named(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         inst.initialize()
         assert inst.get("start_utc") == "2022-07-16T12:45:00Z"
-    finally:
-        inst.free()
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         inst.set("start_utc", "yesterday")
         with pytest.raises(AssertionError):
             inst.initialize()
         assert any("start_utc" in m and "yesterday" in m for m in inst.messages())
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("start_utc", ["2022-07-16T12:45:00Z", "2022-07-16T08:00:00Z",
@@ -46,39 +37,30 @@ def test_launch_state_is_in_thermal_equilibrium(nevada, start_utc):
     (at sunrise the beam grows by about 0.1 W/m2 per second); the air start moves at once."""
     drift = {}
     for mode in (1, 2):
-        inst = Instance(nevada)
-        try:
+        with Instance(nevada) as inst:
             inst.initialize({"thermal_init": mode, "free_lift0": -0.05, "start_utc": start_utc})
             r = run(inst, 1.0, 1.0, NODES + ["T_atm", "free_lift"])
             assert r["free_lift"][0] == pytest.approx(-0.05, abs=1e-6)
             drift[mode] = max(abs(r[n][1] - r[n][0]) for n in NODES)
-        finally:
-            inst.free()
     assert drift[1] < 1e-4 and drift[1] < 0.01 * drift[2], f"equilibrium start moved {drift[1]:.2e} K in 1 s"
     assert drift[2] > 1e-3, f"air start moved only {drift[2]:.2e} K in 1 s"
 
 
 @pytest.mark.parametrize("mode", [1, 2], ids=["equilibrium", "air"])
 def test_free_lift_at_time_zero_is_free_lift0_in_both_modes(nevada, mode):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         inst.initialize({"thermal_init": mode})
         assert inst.get("free_lift") == pytest.approx(0.42, abs=1e-9)
         at_air = [abs(inst.get(n) - inst.get("T_atm")) < 1e-9 for n in NODES]
         assert all(at_air) == (mode == 2)
-    finally:
-        inst.free()
 
 
 def test_default_nevada_flight_leaves_the_ground_within_the_first_minute(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         inst.initialize()
         r = run(inst, 60.0, 1.0, ["z", "v_z"])
         assert r["z"][-1] > LAUNCH + 2.0 and np.all(r["v_z"][1:] > 0.0), r["z"][-1]
         assert not inst.get("on_ground")
-    finally:
-        inst.free()
 
 
 def test_default_nevada_fmu_left_alone_six_hours_climbs_to_its_ceiling(nevada):
@@ -121,12 +103,9 @@ def test_venus_ten_days_in_the_built_in_environment(venus):
     """From local sunset at 5 deg, 60 s steps: stays in 52-62 km, each full local day's
     highest altitude within 2 h of local noon, the longitude moving at the zonal wind's
     rate (westward, the wind read from the 55 km profile through the FMU's own drift)."""
-    inst = Instance(venus)
-    try:
+    with Instance(venus) as inst:
         inst.initialize()
         r = run(inst, 10 * 86400.0, 60.0, ["z", "lon", "lat", "v_east", "local_solar_time"])
-    finally:
-        inst.free()
     assert_all_finite(r)
     z, lst = r["z"], r["local_solar_time"]
     assert z.min() > 52_000.0 and z.max() < 62_000.0, f"z in [{z.min():.0f}, {z.max():.0f}] m"

@@ -1,20 +1,16 @@
 """The environment FMU (target/fmu/environment.fmu, environment-venus.fmu;
-docs/environment-fmu.md): FMI conformance, the environment's checks (docs/environment.md)
-through the FMU, and bad input refused with a message naming the variable and the value.
+docs/environment-fmu.md): the environment's checks (docs/environment.md) through the FMU,
+and bad input refused with a message naming the variable and the value (fmpy validate and
+fmutool -check: test_conformance.py, for every FMU).
 """
 
 import math
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy.validation import validate_fmu
 
 from conftest import ENVIRONMENT_FMU, ENVIRONMENT_VENUS_FMU, Instance, fmi2Error, fmi2OK, fmi2Warning, status_of
 
-BIN = Path(sys.executable).parent
 FMUS = [pytest.param(ENVIRONMENT_FMU, id="nevada"), pytest.param(ENVIRONMENT_VENUS_FMU, id="venus")]
 
 # Black Rock desert, Flight 2 (docs/environment.md); start_utc = 2022-07-16T12:45:00Z.
@@ -53,20 +49,6 @@ def sample(inst, dt, names, inputs=None):
     return dict(zip(names, inst.get_reals(names)))
 
 
-@pytest.mark.parametrize("path", FMUS)
-def test_fmpy_validate_and_fmutool_check(path, environment, environment_venus):
-    # (the fixtures make sure the files exist)
-    assert validate_fmu(str(path)) == []
-    cli = subprocess.run([str(BIN / "fmpy"), "validate", str(path)],
-                         capture_output=True, text=True, timeout=120)
-    assert cli.returncode == 0, cli.stdout + cli.stderr
-    assert "No problems found" in cli.stdout
-    cli = subprocess.run([str(BIN / "fmutool"), "-input", str(path), "-check"],
-                         capture_output=True, text=True, timeout=120)
-    assert cli.returncode == 0, cli.stdout + cli.stderr
-    assert "compliant with FMI-2.0" in cli.stdout + cli.stderr
-
-
 def test_contract_and_outputs_match_the_aerobots_inputs(environment, environment_venus, nevada):
     md = environment.md
     assert md.coSimulation.modelIdentifier == "environment"
@@ -101,30 +83,24 @@ def test_contract_and_outputs_match_the_aerobots_inputs(environment, environment
 
 
 def test_outputs_valid_after_initialization_at_time_0(environment):
-    inst = instance(environment)
-    try:
+    with instance(environment) as inst:
         o = dict(zip(environment.outputs(), inst.get_reals(environment.outputs())))
         assert all(math.isfinite(x) for x in o.values()), o
         # Time 0 is sunrise at Black Rock: the geometric sun within about a degree of the horizon.
         assert abs(math.degrees(o["sun_zenith"]) - 90.0) < 1.5, o
         assert 80_000 < o["P_atm"] < 90_000 and 280 < o["T_atm"] < 320, o
         assert o["E_ir_up"] > 0 and o["E_ir_down"] > 0
-    finally:
-        inst.free()
 
 
 def test_earth_zenith_at_solar_noon_within_1_deg_of_the_almanac(environment):
     # From 19:00 to 21:00 UTC (t = 6.25 h to 8.25 h) every minute: solar noon is the
     # smallest zenith.
     t0 = 6.25 * 3600.0
-    inst = instance(environment, start_time=t0, inputs={"z": 2400.0})
-    try:
+    with instance(environment, start_time=t0, inputs={"z": 2400.0}) as inst:
         rows = [(t0, inst.get("sun_zenith"), inst.get("local_solar_time"))]
         for _ in range(120):
             o = sample(inst, 60.0, ["sun_zenith", "local_solar_time"])
             rows.append((inst.time, o["sun_zenith"], o["local_solar_time"]))
-    finally:
-        inst.free()
     t_noon, zen, lst = min(rows, key=lambda r: r[1])
     zen = math.degrees(zen)
     want = almanac_zenith(START_UTC_JD + t_noon / 86400.0, LAT, LON)
@@ -157,27 +133,21 @@ def test_earth_no_shortwave_at_night(environment):
 
 def test_earth_longwave_down_below_up_on_a_clear_day_and_falling_with_altitude(environment):
     t_noon = 7.3 * 3600.0
-    inst = instance(environment, start_time=t_noon - 5.0)
-    try:
+    with instance(environment, start_time=t_noon - 5.0) as inst:
         last = math.inf
         for z in [1300.0, 1800.0, 2400.0, 3000.0, 4000.0, 6000.0]:
             o = sample(inst, 1.0, ["E_ir_down", "E_ir_up"], {"z": z})
             assert o["E_ir_down"] < o["E_ir_up"], (z, o)
             assert o["E_ir_down"] < last, (z, o, last)
             last = o["E_ir_down"]
-    finally:
-        inst.free()
 
 
 def test_venus_zenith_at_local_noon_equals_the_latitude(environment_venus):
     # 18 h at lon 0 at time 0; local noon is 18 h of local time later.
     t_noon = 18.0 / 24.0 * VENUS_SOLAR_DAY
     for lat in [5.0, 30.0, -20.0]:
-        inst = instance(environment_venus, start_time=t_noon - 60.0, inputs={"lat": lat})
-        try:
+        with instance(environment_venus, start_time=t_noon - 60.0, inputs={"lat": lat}) as inst:
             o = sample(inst, 60.0, ["sun_zenith", "local_solar_time", "E_solar_down"])
-        finally:
-            inst.free()
         assert abs(o["local_solar_time"] - 12.0) < 1e-6, o
         assert abs(math.degrees(o["sun_zenith"]) - abs(lat)) < 1e-6, (lat, o)
         assert o["E_solar_down"] > 0
@@ -186,16 +156,13 @@ def test_venus_zenith_at_local_noon_equals_the_latitude(environment_venus):
 def test_venus_night_local_time_and_wind(environment_venus):
     day = 86400.0
     names = ["local_solar_time", "sun_zenith", "wind_east", *SOLAR]
-    inst = instance(environment_venus)
-    try:
+    with instance(environment_venus) as inst:
         first = dict(zip(names, inst.get_reals(names)))
         assert first["local_solar_time"] == 18.0
         rows = [first]
         # Local sunset (18 h) to sunrise (6 h) at a fixed longitude: 58.4 Earth days.
         for _ in range(58):
             rows.append(sample(inst, day, names))
-    finally:
-        inst.free()
     for k, o in enumerate(rows):
         assert o["sun_zenith"] >= math.pi / 2 - 1e-12, (k, o)
         assert all(o[s] == 0.0 for s in SOLAR), (k, o)
@@ -212,11 +179,8 @@ def test_venus_zonal_wind_at_the_vega_float_is_the_balloons_mean(environment_ven
     # VEGA-1 69.4 m/s at 7 deg N, VEGA-2 66.0 m/s at 7 deg S, at 53-54 km (Crisp et al.
     # 1990): the FMU's wind at 53.6 km and 7 deg is westward within 63-72 m/s.
     for lat in (7.0, -7.0):
-        inst = instance(environment_venus, inputs={"z": 53_600.0, "lat": lat})
-        try:
+        with instance(environment_venus, inputs={"z": 53_600.0, "lat": lat}) as inst:
             u = inst.get("wind_east")
-        finally:
-            inst.free()
         assert -72.0 <= u <= -63.0, (lat, u)
     # One circuit at that wind: 2 pi (R + z) cos(lat)/|u|, with R = 6051.8 km.
     days = 2 * math.pi * (6_051_800.0 + 53_600.0) * math.cos(math.radians(7.0)) / -u / 86400.0
@@ -235,12 +199,9 @@ def test_venus_diffuse_flux_per_mu0_grows_towards_an_overhead_sun(environment_ve
     # per unit mu0 S under a high sun (docs/environment.md, "Solar fluxes").
     per_mu0 = {}
     for lst in (12.0, 12.0 - 65.7 / 15.0):
-        inst = instance(environment_venus, start_time=venus_time_of(lst),
-                        inputs={"z": 55_000.0, "lat": 0.0, "lon": 0.0})
-        try:
+        with instance(environment_venus, start_time=venus_time_of(lst),
+                      inputs={"z": 55_000.0, "lat": 0.0, "lon": 0.0}) as inst:
             zen, down = inst.get("sun_zenith"), inst.get("E_solar_down")
-        finally:
-            inst.free()
         per_mu0[round(math.degrees(zen), 3)] = down / math.cos(zen)
     assert set(per_mu0) == {0.0, 65.7}, per_mu0
     ratio = per_mu0[0.0] / per_mu0[65.7]
@@ -255,11 +216,8 @@ def test_earth_dawn_ground_skin_below_the_air(environment):
     # (1 - eps) E_ir_down is colder than the air after a clear calm night.
     z_g = environment.start("z_ground")
     eps = environment.start("ground_emissivity")
-    inst = instance(environment, inputs={"z": z_g, "lat": LAT, "lon": LON})
-    try:
+    with instance(environment, inputs={"z": z_g, "lat": LAT, "lon": LON}) as inst:
         up, down, t_air = (inst.get(k) for k in ("E_ir_up", "E_ir_down", "T_atm"))
-    finally:
-        inst.free()
     t_skin = ((up - (1.0 - eps) * down) / (eps * 5.670374419e-8)) ** 0.25
     print(f"sunrise: ground skin {t_skin:.2f} K, air {t_air:.2f} K")
     assert t_skin < t_air, (t_skin, t_air)
@@ -272,8 +230,7 @@ def test_earth_dawn_ground_skin_below_the_air(environment):
     ("start_utc", "2022-13-16T12:45:00Z", ["start_utc", "2022-13-16T12:45:00Z"]),
 ])
 def test_bad_input_is_refused_naming_it(environment, name, value, words):
-    inst = Instance(environment, name="environment")
-    try:
+    with Instance(environment, name="environment") as inst:
         inst.slave.setupExperiment(startTime=0.0)
         assert status_of(lambda: inst.set(name, value)) == fmi2Error
         msg = " ".join(inst.messages(fmi2Error))
@@ -284,21 +241,16 @@ def test_bad_input_is_refused_naming_it(environment, name, value, words):
         inst.slave.enterInitializationMode()
         inst.slave.exitInitializationMode()
         assert inst.get("start_utc") == "2022-07-16T12:45:00Z" and inst.get("planet") == 1
-    finally:
-        inst.free()
 
 
 def test_altitude_outside_the_atmosphere_is_an_error_naming_z(environment):
-    inst = instance(environment)
-    try:
+    with instance(environment) as inst:
         before = inst.get("P_atm")
         inst.set("z", 1.0e6)
         assert status_of(lambda: inst.step(1.0)) == fmi2Error
         msg = " ".join(inst.messages(fmi2Error))
         assert "z" in msg and "1000000" in msg.replace(".0", "").replace(",", ""), msg
         assert inst.get("P_atm") == before
-    finally:
-        inst.free()
 
 
 def test_both_fmus_declare_z_where_their_atmosphere_ends_and_lat_to_the_poles(environment,
@@ -319,8 +271,7 @@ def test_every_declared_altitude_is_accepted_up_to_the_ends(environment, environ
     Venus's z = 0 is what a master's connector holds before the first exchange."""
     fmu = environment if which == "nevada" else environment_venus
     lo, hi = float(fmu.var("z").min), float(fmu.var("z").max)
-    inst = instance(fmu, inputs={"z": lo})
-    try:
+    with instance(fmu, inputs={"z": lo}) as inst:
         p = []
         for z in [lo, lo + 0.25, hi - 0.25, hi]:
             inst.set("z", z)
@@ -329,8 +280,6 @@ def test_every_declared_altitude_is_accepted_up_to_the_ends(environment, environ
             assert all(math.isfinite(x) for x in o.values()), (z, o)
             p.append(o["P_atm"])
         assert p[0] > p[1] and p[2] > p[3] > 0.0, p
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("which,z", [("nevada", -5_000.5), ("nevada", 86_000.5),
@@ -338,29 +287,23 @@ def test_every_declared_altitude_is_accepted_up_to_the_ends(environment, environ
 def test_an_altitude_past_the_declared_range_names_the_callers_value(environment, environment_venus,
                                                                      which, z):
     fmu = environment if which == "nevada" else environment_venus
-    inst = instance(fmu)
-    try:
+    with instance(fmu) as inst:
         before = inst.get("P_atm")
         inst.set("z", z)
         assert status_of(lambda: inst.step(60.0)) == fmi2Error
         msg = " ".join(inst.messages(fmi2Error))
         assert f"input z = {z} m" in msg and "declared" in msg, msg
         assert inst.get("P_atm") == before
-    finally:
-        inst.free()
 
 
 def test_venus_accepts_z_0_at_initialization(environment_venus):
     """The connector's 0 before the first exchange, through initialization and a step."""
-    inst = instance(environment_venus, inputs={"z": 0.0})
-    try:
+    with instance(environment_venus, inputs={"z": 0.0}) as inst:
         # the extrapolated surface (docs/model-atmosphere.md): 86 bar, hot
         assert inst.get("P_atm") > 5e6 and inst.get("T_atm") > 600.0, (inst.get("P_atm"), inst.get("T_atm"))
         inst.set("z", 55_000.0)
         assert status_of(lambda: inst.step(60.0)) == fmi2OK
         assert not [m for m in inst.messages(fmi2Warning)], inst.messages(fmi2Warning)
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("logging_on", [True, False])
@@ -372,8 +315,7 @@ def test_earth_below_the_ground_is_the_ground_flagged_and_warned_once(environmen
     z_ground = environment.start("z_ground")
     names = environment.outputs()
     names = [n for n in names if environment.var(n).type == "Real"]
-    inst = Instance(environment, name="environment", logging_on=logging_on)
-    try:
+    with Instance(environment, name="environment", logging_on=logging_on) as inst:
         inst.initialize(inputs={"z": 0.0})
         assert inst.get("below_ground") is True
         t0 = inst.time
@@ -386,8 +328,6 @@ def test_earth_below_the_ground_is_the_ground_flagged_and_warned_once(environmen
             inst.time = t + 60.0
             flags.append(inst.get("below_ground"))
             rows.append(dict(zip(names, inst.get_reals(names))))
-    finally:
-        inst.free()
     assert statuses == [fmi2OK] * 6, statuses
     assert flags == [True, True, False, False, True, False], flags
     # below the ground: the ground's environment (at the same time, the same numbers)

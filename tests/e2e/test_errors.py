@@ -68,23 +68,17 @@ def reset_works(inst):
 
 
 def test_do_step_before_initialization(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         msgs = expect_error(inst, lambda: inst.slave.doStep(0.0, DT), "fmi2DoStep")
         assert any("instantiated" in m.lower() for m in msgs), msgs
         recover_with_reset_and_fly(inst, nevada)
-    finally:
-        inst.free()
 
 
 def test_get_real_in_instantiated_state(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         msgs = expect_error(inst, lambda: inst.slave.getReal([nevada.vr("z")]), "fmi2GetReal")
         assert any("instantiated" in m.lower() for m in msgs), msgs
         reset_works(inst)
-    finally:
-        inst.free()
 
 
 @pytest.fixture(scope="module")
@@ -246,8 +240,7 @@ def test_nonfinite_input_is_an_error_and_the_run_recovers(nevada, stepping, name
 def test_nonfinite_parameter_is_an_error_and_reset_recovers(nevada):
     cases = [("m_payload", float("inf"), "inf"), ("R_SP", float("nan"), "nan"),
              ("free_lift0", float("nan"), "nan"), ("T_offset", float("-inf"), "inf")]
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         for name, value, kind in cases:
             inst.log.clear()
             inst.slave.setupExperiment(startTime=0.0)
@@ -257,8 +250,6 @@ def test_nonfinite_parameter_is_an_error_and_reset_recovers(nevada):
                 log_dump(inst)
             assert status_of(inst.slave.reset) == fmi2OK, log_dump(inst)
         recover_with_reset_and_fly(inst, nevada)
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("name,value,clamped", [
@@ -285,8 +276,7 @@ def test_command_out_of_range_is_a_warning_and_clamped(nevada, stepping, name, v
 def test_a_command_held_out_of_range_is_reported_once_per_excursion(nevada):
     """pump_cmd = 2 set before every 1 s step for an hour: one warning when the excursion
     begins (not one a step); back inside the range and out again, one more."""
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         def held(value, seconds):
             return run(inst, seconds, 1.0, ["z"], lambda t, i: {"pump_cmd": value})
         held(2.0, 3600.0)
@@ -296,8 +286,6 @@ def test_a_command_held_out_of_range_is_reported_once_per_excursion(nevada):
         held(2.0, 600.0)
         clamps = [m for m in inst.messages(fmi2Warning) if "pump_cmd" in m and "clamped" in m]
         assert len(clamps) == 2, clamps
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("dt", [0.0, -1.0])
@@ -325,21 +313,17 @@ def test_communication_point_mismatch_is_an_error(nevada, stepping):
 
 
 def test_free_lift_the_envelope_cannot_hold(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         inst.slave.setupExperiment(startTime=0.0)
         assert inst.set_status("free_lift0", 50.0) in (fmi2OK, fmi2Warning)
         inst.slave.enterInitializationMode()
         expect_error(inst, inst.slave.exitInitializationMode, "fmi2ExitInitializationMode")
         assert has_message(inst, "free_lift0", "50", min_status=fmi2Error), log_dump(inst)
         recover_with_reset_and_fly(inst, nevada)
-    finally:
-        inst.free()
 
 
 def test_negative_mass_parameter_is_an_error(nevada):
-    inst = Instance(nevada)
-    try:
+    with Instance(nevada) as inst:
         inst.slave.setupExperiment(startTime=0.0)
         s = inst.set_status("m_payload", -1.0)
         if s != fmi2Error:  # may be caught at initialization instead
@@ -347,8 +331,6 @@ def test_negative_mass_parameter_is_an_error(nevada):
             s = status_of(inst.slave.exitInitializationMode)
         assert s == fmi2Error
         assert has_message(inst, "m_payload", "-1", min_status=fmi2Error), log_dump(inst)
-    finally:
-        inst.free()
 
 
 def test_status_queries_answer(nevada, stepping):

@@ -28,8 +28,7 @@ def test_a_held_pump_levels_the_sp_off_below_its_shut_off_head(nevada):
     """The stuck pump of docs/robustness.md, "The pump against the SP": pump_cmd = 1 held
     for 10 h on the Nevada FMU. The SP gauge levels off below dP_pump_shutoff (50 kPa) and
     the burst pressure, instead of 55 kPa and rising on paper Eq. 3 alone."""
-    inst = Instance(nevada).initialize(inputs={"pump_cmd": 1.0})
-    try:
+    with Instance(nevada).initialize(inputs={"pump_cmd": 1.0}) as inst:
         r = run(inst, 10 * HOUR, 60.0, ["dP_SP", "mdot_pump"])
         head = inst.get("dP_pump_shutoff")
         burst = inst.get("sp_burst_factor") * inst.get("dP_SP_max")
@@ -39,16 +38,13 @@ def test_a_held_pump_levels_the_sp_off_below_its_shut_off_head(nevada):
         assert hourly[-1] - hourly[-2] < 0.5 * (hourly[2] - hourly[1])
         assert not inst.get("sp_burst")
         finite_outputs(inst)
-    finally:
-        inst.free()
 
 
 def test_a_held_pump_moves_eq3_flow_while_the_sp_is_under_its_rating(nevada):
     """Paper Eq. 3's displacement flow, V_dot_pump times the ZP gas density, is what the
     flights validated up to the SP's rating: the pump delivers it (within 2 %) while the SP
     gauge is under dP_SP_max, and less only above it (docs/model.md Section 3)."""
-    inst = Instance(nevada).initialize(inputs={"pump_cmd": 1.0})
-    try:
+    with Instance(nevada).initialize(inputs={"pump_cmd": 1.0}) as inst:
         r = run(inst, 6 * HOUR, 60.0, ["dP_SP", "mdot_pump", "m_ZP", "V_ZP"])
         eq3 = inst.get("V_dot_pump") * r["m_ZP"] / r["V_ZP"]
         rated = r["dP_SP"] < inst.get("dP_SP_max")
@@ -58,8 +54,6 @@ def test_a_held_pump_moves_eq3_flow_while_the_sp_is_under_its_rating(nevada):
               f"above it down to {ratio[~rated].min():.4f}")
         assert ratio[rated].min() >= 0.98
         assert ratio[~rated].min() < 0.98
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("logging_on", [True, False])
@@ -70,8 +64,7 @@ def test_a_pump_held_past_the_sp_rating_steps_ok_flags_and_warns_once(nevada, lo
     on); sp_overpressure rises with the crossing and stays up; one log message of status
     fmi2Warning names dP_SP and the rating, delivered also with loggingOn = false (it goes
     through logStatusWarning, on by default)."""
-    inst = Instance(nevada, logging_on=logging_on).initialize(inputs={"pump_cmd": 1.0})
-    try:
+    with Instance(nevada, logging_on=logging_on).initialize(inputs={"pump_cmd": 1.0}) as inst:
         rating = inst.get("dP_SP_max")
         statuses, over, dp = [], [], []
         for k in range(4 * 60):
@@ -93,8 +86,6 @@ def test_a_pump_held_past_the_sp_rating_steps_ok_flags_and_warns_once(nevada, lo
         assert f"t = {t_cross:g} s" in said[0].message and f"dP_SP_max = {rating:g} Pa" in said[0].message, \
             said[0].message
         print(said[0])
-    finally:
-        inst.free()
 
 
 def test_the_sp_burst_is_a_terminal_discard_with_finite_outputs(nevada):
@@ -131,9 +122,8 @@ def test_a_pump_held_for_days_starves_at_the_exhausted_zp(nevada):
     """No head and no burst: 200 h of pumping draw the ZP's helium down to what its
     collapsed film keeps; zp_exhausted is raised (and logged) once, the aerobot has landed,
     helium is conserved and every step succeeds."""
-    inst = Instance(nevada).initialize(params={"dP_pump_shutoff": 1e12, "sp_burst_factor": 1e3},
-                                       inputs={"pump_cmd": 1.0})
-    try:
+    with Instance(nevada).initialize(params={"dP_pump_shutoff": 1e12, "sp_burst_factor": 1e3},
+                                     inputs={"pump_cmd": 1.0}) as inst:
         r = run(inst, 200 * HOUR, 600.0, ["m_ZP", "m_SP"])
         m = r["m_ZP"] + r["m_SP"]
         assert np.max(np.abs(m - m[0])) <= 1e-9 * m[0]
@@ -141,15 +131,12 @@ def test_a_pump_held_for_days_starves_at_the_exhausted_zp(nevada):
         assert r["m_ZP"][-1] < 0.02 * m[0] and np.all(r["m_ZP"] > 0)
         assert count(inst, "exhausted", fmi2Warning) == 1, inst.messages(fmi2Warning)
         finite_outputs(inst)
-    finally:
-        inst.free()
 
 
 def test_sunset_and_sunrise_are_flagged_and_logged_once_each(nevada):
     """26 h of the Nevada flight with the built-in environment (Flight 2 launched at
     sunrise): sun_up goes false once and true once, each change logged once."""
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         up = [inst.get("sun_up")]
         t = 0.0
         while t < 26 * HOUR:
@@ -160,17 +147,14 @@ def test_sunset_and_sunrise_are_flagged_and_logged_once_each(nevada):
         assert up[0] and len(changes) == 2, changes
         assert count(inst, "sunset at the aerobot") == 1
         assert count(inst, "sunrise at the aerobot") == 1
-    finally:
-        inst.free()
 
 
 def test_a_stalled_pump_is_flagged_and_warned_once(nevada):
     """A 12 kPa head above a 6 kPa rating: the pump stalls within hours; pump_stalled rises,
     one warning (the SP's burst stays at the 61 kPa it survived)."""
-    inst = Instance(nevada).initialize(params={"dP_SP_max": 6_000.0, "sp_burst_factor": 61.0 / 6.0,
-                                               "dP_pump_shutoff": 12_000.0},
-                                       inputs={"pump_cmd": 1.0})
-    try:
+    with Instance(nevada).initialize(params={"dP_SP_max": 6_000.0, "sp_burst_factor": 61.0 / 6.0,
+                                             "dP_pump_shutoff": 12_000.0},
+                                     inputs={"pump_cmd": 1.0}) as inst:
         stalled = []
         t = 0.0
         while t < 12 * HOUR:
@@ -182,8 +166,6 @@ def test_a_stalled_pump_is_flagged_and_warned_once(nevada):
             stalled.append(inst.get("pump_stalled"))
         assert any(stalled)
         assert count(inst, "the pump stalled", fmi2Warning) == 1, inst.messages(fmi2Warning)
-    finally:
-        inst.free()
 
 
 def test_a_venus_solar_day_at_60_s_steps(venus):
@@ -192,8 +174,7 @@ def test_a_venus_solar_day_at_60_s_steps(venus):
     1e-9 relative, the float inside the 52-62 km band (the same flight as the model test
     a_venus_solar_day_at_60_s_steps_stays_in_the_band_and_conserves_helium, through the FMU;
     about 30 s)."""
-    inst = Instance(venus).initialize()
-    try:
+    with Instance(venus).initialize() as inst:
         vrs = [venus.vr(n) for n in ("z", "m_ZP", "m_SP")]
         get, step = inst.slave.getReal, inst.slave.doStep
         n = int(round(116.75 * 86400.0 / 60.0))
@@ -210,8 +191,6 @@ def test_a_venus_solar_day_at_60_s_steps(venus):
         assert 52_000.0 <= z.min() and z.max() <= 62_000.0
         inst.time = 60.0 * n
         finite_outputs(inst)
-    finally:
-        inst.free()
 
 
 def test_a_venus_pump_held_below_the_design_band_widens_the_shape_table(venus):
@@ -219,9 +198,8 @@ def test_a_venus_pump_held_below_the_design_band_widens_the_shape_table(venus):
     design band, past the baked table's densest load (near 45 km). The step that leaves the
     table's range rebuilds it over a wider range and succeeds, logged once (info); every
     step succeeds and the aerobot settles below 50 km."""
-    inst = Instance(venus).initialize(params={"z0": 52_000.0, "free_lift0": 0.0},
-                                      inputs={"pump_cmd": 1.0})
-    try:
+    with Instance(venus).initialize(params={"z0": 52_000.0, "free_lift0": 0.0},
+                                    inputs={"pump_cmd": 1.0}) as inst:
         r = run(inst, 6 * HOUR, 60.0, ["z", "mdot_pump", "m_SP"])
         starved = np.flatnonzero(r["mdot_pump"] <= 0.0)
         print(f"z after 6 h {r['z'][-1]:.0f} m (min {r['z'].min():.0f} m), {r['m_SP'][-1]:.1f} kg in the SP, "
@@ -230,5 +208,3 @@ def test_a_venus_pump_held_below_the_design_band_widens_the_shape_table(venus):
         assert 40_000.0 < r["z"][-1] < 50_000.0, r["z"][-1]
         assert count(inst, "left the shape table's load range") == 1, inst.messages()
         finite_outputs(inst)
-    finally:
-        inst.free()

@@ -29,8 +29,7 @@ def test_a_venus_noon_release_starts_steady_and_moving_with_the_wind(venus, envi
         wind = env.get("wind_east")
     finally:
         env.free()
-    inst = Instance(venus).initialize(params=params)
-    try:
+    with Instance(venus).initialize(params=params) as inst:
         assert inst.get("v_east") == pytest.approx(wind, abs=1e-9)
         assert wind < -30.0, f"wind_east {wind} m/s"
         rates = node_rates(inst)
@@ -39,17 +38,12 @@ def test_a_venus_noon_release_starts_steady_and_moving_with_the_wind(venus, envi
         print(f"noon release: wind {wind:.2f} m/s, node rates up to {np.abs(rates).max():.1e} K/s, "
               f"z {r['z'].min():.1f}-{r['z'].max():.1f} m over 40 min")
         assert np.abs(r["z"] - 55_000.0).max() < 150.0
-    finally:
-        inst.free()
 
 
 def test_a_pad_launch_starts_at_rest(nevada):
     """On the pad (z0 = z_ground) the aerobot starts at rest in the wind."""
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         assert inst.get("v_east") == 0.0 and inst.get("v_north") == 0.0
-    finally:
-        inst.free()
 
 
 LIGHT = {"areal_density_ZP": 0.05, "areal_density_SP": 0.10, "m_fittings": 0.0, "free_lift0": 0.0,
@@ -59,11 +53,8 @@ LIGHT = {"areal_density_ZP": 0.05, "areal_density_SP": 0.10, "m_fittings": 0.0, 
 def light_payload(nevada, z0):
     """The payload for about 48 m3 of ZP gas at z0 (the fill is linear in the payload)."""
     def v_zp(m):
-        inst = Instance(nevada).initialize(params={**LIGHT, "z0": z0, "m_payload": m, "thermal_init": 2})
-        try:
+        with Instance(nevada).initialize(params={**LIGHT, "z0": z0, "m_payload": m, "thermal_init": 2}) as inst:
             return inst.get("V_ZP")
-        finally:
-            inst.free()
     a, b = 10.0, 12.0
     va, vb = v_zp(a), v_zp(b)
     return a + (48.0 - va) * (b - a) / (vb - va)
@@ -80,16 +71,13 @@ def test_thin_air_releases_start_in_thermal_equilibrium(request, which, z0):
         params = {**LIGHT, "z0": z0, "m_payload": light_payload(fmu, z0)}
     else:
         params = {**INPUTS, "z0": z0, "free_lift0": 0.0}
-    inst = Instance(fmu).initialize(params=params)
-    try:
+    with Instance(fmu).initialize(params=params) as inst:
         superheat = inst.get("T_ZP") - inst.get("T_atm")
         rates = node_rates(inst)
         print(f"{which} at {z0:.0f} m: T_ZP - T_atm {superheat:.2f} K, node rates up to "
               f"{np.abs(rates).max():.1e} K/s")
         assert superheat > 20.0
         assert np.abs(rates).max() < 2e-3, dict(zip(NODES, rates))
-    finally:
-        inst.free()
 
 
 @pytest.mark.parametrize("which", ["nevada", "venus"])
@@ -101,11 +89,8 @@ def test_local_solar_time_runs_with_the_inputs_environment(request, which):
     fmu = request.getfixturevalue(which)
     got = {}
     for source in (1, 2):
-        inst = Instance(fmu).initialize(params={"environment": source, "thermal_init": 2})
-        try:
+        with Instance(fmu).initialize(params={"environment": source, "thermal_init": 2}) as inst:
             got[source] = run(inst, 3600.0, 600.0, ["local_solar_time", "lon"])
-        finally:
-            inst.free()
     builtin, inputs = got[1], got[2]
     lst = inputs["local_solar_time"]
     assert lst[0] == builtin["local_solar_time"][0] != 0.0

@@ -1,12 +1,9 @@
 """Physics end to end, through the FMU's interface only (docs/requirements.md sections 3 and 7)."""
 
-import threading
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 import pytest
 
-from conftest import Instance, assert_all_finite, flight, run, us1976
+from conftest import Instance, assert_all_finite, flight, in_threads, on_a_new_thread, run, us1976
 
 DT = 1.0
 NO_RADIATION = {"E_solar_direct": 0.0, "E_solar_up": 0.0, "E_ir_up": 0.0, "E_ir_down": 0.0}
@@ -57,8 +54,7 @@ def test_venting_raises_and_pumping_lowers_the_float(nevada):
     ZP helium into the SP (ballast) less, than doing nothing."""
     names = ["z", "m_SP"]
     t_branch, t_end = 2400.0, 7200.0
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         run(inst, t_branch, 2.0, names)
         state = inst.slave.getFMUstate()
         ends = {}
@@ -76,8 +72,6 @@ def test_venting_raises_and_pumping_lowers_the_float(nevada):
             last = r["time"] >= t_end - 600.0
             ends[action] = float(np.mean(r["z"][last]))
         inst.slave.freeFMUstate(state)
-    finally:
-        inst.free()
     assert ends["vent"] > ends["none"] + 20.0, ends
     assert ends["pump"] < ends["none"] - 20.0, ends
 
@@ -85,8 +79,7 @@ def test_venting_raises_and_pumping_lowers_the_float(nevada):
 def branches(fmu, cases: dict, t_end, dt, names, params=None):
     """Fly each case's inputs from the same initialized state at t = 0 (inputs set after the
     initialization; one initialization for all cases)."""
-    inst = Instance(fmu).initialize(params)
-    try:
+    with Instance(fmu).initialize(params) as inst:
         state = inst.slave.getFMUstate()
         out = {}
         for key, inputs in cases.items():
@@ -96,8 +89,6 @@ def branches(fmu, cases: dict, t_end, dt, names, params=None):
             out[key] = run(inst, t_end, dt, names)
         inst.slave.freeFMUstate(state)
         return out
-    finally:
-        inst.free()
 
 
 def test_zp_is_warmer_in_the_sun(nevada):
@@ -249,20 +240,12 @@ def test_many_instances_in_threads_equal_sequential_runs(nevada):
     names = ["z", "T_ZP", "m_SP", "P_SP"]
     lifts = [0.42, 0.6, 0.8]
     seq = [flight(nevada, {"free_lift0": fl}, t_end=1800.0, dt=DT, names=names) for fl in lifts]
-    instances = [Instance(nevada, name=f"thread-{k}") for k in range(len(lifts))]
-    barrier = threading.Barrier(len(instances))
 
     def fly(inst, fl):
-        barrier.wait()
         inst.initialize({"free_lift0": fl})
         return run(inst, 1800.0, DT, names)
 
-    try:
-        with ThreadPoolExecutor(max_workers=len(instances)) as pool:
-            par = list(pool.map(fly, instances, lifts))
-    finally:
-        for inst in instances:
-            inst.free()
+    par = in_threads(nevada, fly, lifts)
     for fl, a, b in zip(lifts, seq, par):
         for n in names:
             assert np.array_equal(a[n], b[n]), f"free_lift0={fl}: {n} differs in a thread"
@@ -276,10 +259,7 @@ def test_instance_moved_between_threads_mid_run(nevada):
     try:
         chunks.append({n: inst.get_reals(names)[k:k + 1] for k, n in enumerate(names)})
         for k in range(12):  # each 100 s chunk on a new thread
-            out = {}
-            th = threading.Thread(target=lambda: out.update(run(inst, 100.0, DT, names)))
-            th.start()
-            th.join()
+            out = on_a_new_thread(lambda: run(inst, 100.0, DT, names))
             chunks.append({n: out[n][1:] for n in names})
     finally:
         inst.free()
@@ -289,12 +269,9 @@ def test_instance_moved_between_threads_mid_run(nevada):
 
 def test_negative_free_lift_rests_on_the_ground(nevada):
     names = ["z", "v_z", "free_lift"]
-    inst = Instance(nevada).initialize({"free_lift0": -0.5})
-    try:
+    with Instance(nevada).initialize({"free_lift0": -0.5}) as inst:
         r = run(inst, 600.0, 2.0, names)
         on_ground = inst.get("on_ground")
-    finally:
-        inst.free()
     assert_all_finite(r)
     z_ground = nevada.start("z_ground")
     assert np.all(r["z"] >= z_ground - 1e-6), f"sank to {r['z'].min():.3f} m"
@@ -306,12 +283,9 @@ def test_full_zp_caps_the_volume(nevada):
     """A large free lift climbs until the ZP is full; then the volume stops growing (the ZP
     holds superpressure) and the aerobot floats, with no NaN."""
     names = ["z", "v_z", "V_total", "V_ZP"]
-    inst = Instance(nevada).initialize({"free_lift0": 3.0})
-    try:
+    with Instance(nevada).initialize({"free_lift0": 3.0}) as inst:
         r = run(inst, 7200.0, 10.0, names)
         zp_full = inst.get("zp_full")
-    finally:
-        inst.free()
     assert_all_finite(r)
     v = r["V_total"]
     v_max = v.max()
@@ -403,12 +377,9 @@ def test_calm_air_outside_film_is_full_range_natural_convection(nevada):
     names = ["h_ext", "Ra_ext", "Re_ext", "T4", "T_atm", "rho_atm", "z"]
     calm = {"wind_east": 0.0, "wind_north": 0.0, "wind_up": 0.0,
             "E_solar_direct": 1000.0, "sun_zenith": 0.3}
-    inst = Instance(nevada).initialize({"free_lift0": -0.5, "environment": 2}, calm)
-    try:
+    with Instance(nevada).initialize({"free_lift0": -0.5, "environment": 2}, calm) as inst:
         r = run(inst, 1200.0, 20.0, names)
         on_ground = inst.get("on_ground")
-    finally:
-        inst.free()
     assert_all_finite(r)
     assert on_ground is True
     h, ra, re = r["h_ext"][-1], r["Ra_ext"][-1], r["Re_ext"][-1]

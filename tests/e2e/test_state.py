@@ -20,11 +20,8 @@ def pump_and_vent(t, inst):
 
 @pytest.fixture(scope="module")
 def uninterrupted(nevada):
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         return run(inst, T2, DT, nevada.outputs(), pump_and_vent)
-    finally:
-        inst.free()
 
 
 def tail(res, t_from):
@@ -42,8 +39,7 @@ def assert_bit_identical(a, b, what):
 
 
 def test_get_set_state_continues_bit_identically(nevada, uninterrupted):
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         run(inst, T1, DT, ["z"], pump_and_vent)
         state = inst.slave.getFMUstate()
         first = run(inst, T2 - T1, DT, nevada.outputs(), pump_and_vent)
@@ -54,15 +50,12 @@ def test_get_set_state_continues_bit_identically(nevada, uninterrupted):
         inst.time = T1
         again = run(inst, T2 - T1, DT, nevada.outputs(), pump_and_vent)
         inst.slave.freeFMUstate(state)
-    finally:
-        inst.free()
     assert_bit_identical(first, again, "after setFMUstate")
     assert_bit_identical(tail(uninterrupted, T1), first, "saving the state changed the run")
 
 
 def test_serialized_state_continues_in_fresh_instance_and_library_copy(nevada, uninterrupted, tmp_path):
-    inst = Instance(nevada).initialize()
-    try:
+    with Instance(nevada).initialize() as inst:
         run(inst, T1, DT, ["z"], pump_and_vent)
         state = inst.slave.getFMUstate()
         blob = inst.slave.serializeFMUstate(state)
@@ -71,8 +64,6 @@ def test_serialized_state_continues_in_fresh_instance_and_library_copy(nevada, u
         state2 = inst.slave.deSerializeFMUstate(blob)
         assert inst.slave.serializeFMUstate(state2) == blob, "serialize(deserialize(b)) != b"
         inst.slave.freeFMUstate(state2)
-    finally:
-        inst.free()
     assert len(blob) > 0
     expected = tail(uninterrupted, T1)
     # a fresh instance of the same library, and of another extracted copy (other addresses)

@@ -25,7 +25,6 @@ import closed_loop  # noqa: E402
 log_output_level(CosimLogLevel.ERROR)
 
 SSP_DIR = FMU_DIR.parent / "ssp"
-CONTROLLER_FMU = FMU_DIR / "controller.fmu"
 
 # (flight, stop [s], step [s]): the SSP's default target held for this long from the SSD's
 # start (Nevada: released at local noon, docs/system.md).
@@ -125,11 +124,6 @@ def test_libcosim_takes_the_ssds_step(flight, kind):
     # libcosim also starts at the SSD's DefaultExperiment start.
     start = closed_loop.experiment(path)[0]
     assert ex.status().current_time == int(round((start + steps[0]) * 1e9))
-
-
-def test_controller_fmu_validates():
-    from fmpy.validation import validate_fmu
-    assert validate_fmu(str(CONTROLLER_FMU)) == []
 
 
 @pytest.mark.parametrize("kind", ["hold", "closed-loop"])

@@ -165,8 +165,7 @@ def doublet(venus, first, dm_target=0.3):
     (1 s steps), then free. Returns the record at 60 s after the release."""
     second = "vent_cmd" if first == "pump_cmd" else "pump_cmd"
     sign = 1.0 if first == "pump_cmd" else -1.0
-    inst = Instance(venus)
-    try:
+    with Instance(venus) as inst:
         inst.initialize()
         before = run(inst, 6 * 3600.0, 60.0, NAMES)
         m0, z0 = before["m_SP"][-1], before["z"][-1]
@@ -175,8 +174,6 @@ def doublet(venus, first, dm_target=0.3):
         back = run(inst, 3600.0, 1.0, NAMES,
                    lambda t, i: {first: 0.0, second: 1.0 if sign * (i.get("m_SP") - m0) > 0.0 else 0.0})
         after = run(inst, 8 * 3600.0, 60.0, NAMES, lambda t, i: {first: 0.0, second: 0.0})
-    finally:
-        inst.free()
     return m0, z0, leg, back, after
 
 
@@ -255,12 +252,11 @@ def test_the_documented_defaults_equal_the_fmus(nevada, venus):
                                                          f"the FMU says {want}"
 
 
-def test_the_other_pages_defaults_equal_their_fmus(nevada, environment, environment_venus, tmp_path_factory):
+def test_the_other_pages_defaults_equal_their_fmus(nevada, environment, environment_venus, controller):
     """docs/environment.md's parameter table (the Nevada default, and the Venus one where it
     says "(Venus x)") against environment.fmu and environment-venus.fmu, and the defaults
     quoted in the prose of docs/controller.md and docs/model.md against controller.fmu and
     aerobot.fmu."""
-    from conftest import FMU_DIR, _load
     text = (ROOT / "docs" / "environment.md").read_text()
     table = text[text.index("## Parameters"):text.index("## Outputs")]
     checked = 0
@@ -283,7 +279,6 @@ def test_the_other_pages_defaults_equal_their_fmus(nevada, environment, environm
     assert checked >= 15, f"only {checked} environment defaults checked"
     # "`name` (default x", "`name`, default x", "`name * other` (default x"
     quoted = re.compile(r"`(\w+)(?: \* \w+)?`(?:\s*\(|,\s*)default\s+([-0-9.eE+]+)")
-    controller = _load(FMU_DIR / "controller.fmu", tmp_path_factory)
     for page, fmu, least in (("controller.md", controller, 2), ("model.md", nevada, 3)):
         found = quoted.findall((ROOT / "docs" / page).read_text())
         assert len(found) >= least, f"docs/{page}: only {found} found"
