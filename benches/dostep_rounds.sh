@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Timed doSteps of two builds of the aerobot FMU side by side (docs/performance.md, "One
-# environment sample per point"): in each round, for each case, `dostep_timing` (median of 5 runs) of
+# Timed doSteps of two builds of the aerobot FMU side by side (docs/performance.md, "Through
+# the C ABI"): in each round, for each case, `dostep_timing` (median of 5 runs) of
 # build A, then of build B, so that both see the same load. Prints one line per round, case
 # and build: the medians in microseconds per step of held, held+get, change, change+get.
 #
