@@ -1,23 +1,8 @@
 //! Stepping contract: exact landing, restart, cut/event location, error paths, counters.
 
 use ode::{Dopri5, IntegratorError, Options};
-use std::convert::Infallible;
 
-type Res = Result<(), Infallible>;
-
-fn lorenz(_t: f64, y: &[f64; 3], dy: &mut [f64; 3]) -> Res {
-    let (s, r, b) = (10.0, 28.0, 8.0 / 3.0);
-    dy[0] = s * (y[1] - y[0]);
-    dy[1] = y[0] * (r - y[2]) - y[1];
-    dy[2] = y[0] * y[1] - b * y[2];
-    Ok(())
-}
-
-fn oscillator(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) -> Res {
-    dy[0] = y[1];
-    dy[1] = -y[0];
-    Ok(())
-}
+use crate::{lorenz, oscillator, oscillator_with, Res};
 
 /// Everything `step` promises not to touch on failure.
 #[derive(Debug, PartialEq)]
@@ -251,22 +236,16 @@ fn a_failing_trial_stage_is_a_rejected_attempt() {
     // attempt and retries a shorter step; the result equals an undisturbed run to
     // tolerance.
     let mut d = Dopri5::new(0.0, [1.0, 0.0], 1e-8, [1e-10; 2]);
-    let mut good = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| -> Result<(), Boom> {
-        dy[0] = y[1];
-        dy[1] = -y[0];
-        Ok(())
-    };
+    let mut good = oscillator_with::<Boom>;
     d.integrate_to(&mut good, 1.0).unwrap();
     let mut calls = 0;
     // Fails on the third stage evaluation of the next step only.
-    let mut bad = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| -> Result<(), Boom> {
+    let mut bad = |t: f64, y: &[f64; 2], dy: &mut [f64; 2]| -> Result<(), Boom> {
         calls += 1;
         if calls == 3 {
             return Err(Boom(y[0]));
         }
-        dy[0] = y[1];
-        dy[1] = -y[0];
-        Ok(())
+        oscillator_with(t, y, dy)
     };
     let info = d.step(&mut bad, 2.0).unwrap();
     assert!(info.rejected >= 1, "{info:?}");
@@ -278,11 +257,7 @@ fn a_failing_trial_stage_is_a_rejected_attempt() {
 #[test]
 fn a_persistent_rhs_error_leaves_state_intact_and_is_recoverable() {
     let mut d = Dopri5::new(0.0, [1.0, 0.0], 1e-8, [1e-10; 2]);
-    let mut good = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| -> Result<(), Boom> {
-        dy[0] = y[1];
-        dy[1] = -y[0];
-        Ok(())
-    };
+    let mut good = oscillator_with::<Boom>;
     d.integrate_to(&mut good, 1.0).unwrap();
     let before = snap(&d);
     // Every trial stage fails: the step shrinks until it underflows, then the RHS's own

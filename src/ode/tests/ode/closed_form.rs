@@ -1,9 +1,8 @@
 //! Accuracy against closed-form solutions, convergence order, dense output.
 
 use ode::{Dopri5, Options};
-use std::convert::Infallible;
 
-type Res = Result<(), Infallible>;
+use crate::Res;
 
 fn decay(lambda: f64) -> impl FnMut(f64, &[f64; 1], &mut [f64; 1]) -> Res {
     move |_t, y, dy| {
@@ -201,7 +200,7 @@ fn dense_output_clamps_and_try_dense_rejects_outside() {
 #[test]
 fn van_der_pol_mu1_meets_tolerance_vs_tight_self_reference() {
     // Non-stiff Van der Pol (mu = 1): loose solution vs. a 1e-13 solution of the same code.
-    // (An independent DOP853 reference is in tests/reference.rs.)
+    // (An independent DOP853 reference is in the module `reference`.)
     let mut f = |_t: f64, y: &[f64; 2], dy: &mut [f64; 2]| -> Res {
         dy[0] = y[1];
         dy[1] = (1.0 - y[0] * y[0]) * y[1] - y[0];

@@ -5,11 +5,7 @@ use ode::{Dopri5, Event};
 use std::convert::Infallible;
 use std::f64::consts::FRAC_PI_2;
 
-fn oscillator(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) -> Result<(), Infallible> {
-    dy[0] = y[1];
-    dy[1] = -y[0];
-    Ok(())
-}
+use crate::oscillator;
 
 /// y = cos t, y' = -sin t, with steps long enough to hold several roots' worth of time.
 fn integrator() -> Dopri5<2> {

@@ -1,52 +1,12 @@
-//! No heap allocation in any integrator call: a counting global allocator observes this
-//! thread while the integrator runs (including error paths).
+//! No heap allocation in any integrator call: the counting global allocator (main.rs)
+//! observes this thread while the integrator runs (including error paths).
 
 use ode::{Dopri5, IntegratorError, Options};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-// Per thread, so that tests running in parallel do not see each other's allocations.
-thread_local! {
-    static WATCH: Cell<bool> = const { Cell::new(false) };
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    if WATCH.with(|w| w.get()) {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn watched<R>(f: impl FnOnce() -> R) -> (R, usize) {
-    let before = ALLOCS.with(|a| a.get());
-    WATCH.with(|w| w.set(true));
-    let r = f();
-    WATCH.with(|w| w.set(false));
-    (r, ALLOCS.with(|a| a.get()) - before)
-}
+use testkit::count_allocations;
 
 #[test]
 fn the_counter_sees_allocations() {
-    let (_v, n) = watched(|| vec![1u8; 100]);
-    assert!(n >= 1);
+    testkit::assert_counting();
 }
 
 #[test]
@@ -61,7 +21,7 @@ fn no_allocation_in_any_call() {
         }
         Ok(())
     };
-    let (_, n) = watched(|| {
+    let (_, n) = count_allocations(|| {
         let mut o = Options::<N>::scalar(1e-8, 1e-10);
         o.max_steps_per_call = 1_000_000;
         let mut d = Dopri5::with_options(0.0, [1.0; N], o);

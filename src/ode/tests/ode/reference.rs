@@ -4,9 +4,8 @@
 
 use ode::Dopri5;
 use ode_solvers::{Dop853, OutputType, SVector, System};
-use std::convert::Infallible;
 
-type Res = Result<(), Infallible>;
+use crate::{lorenz, Res};
 
 struct Sys<const N: usize>(fn(f64, &[f64; N], &mut [f64; N]) -> Res);
 
@@ -59,14 +58,6 @@ fn arenstorf(_t: f64, y: &[f64; 4], dy: &mut [f64; 4]) -> Res {
 const ARENSTORF_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
 #[allow(clippy::excessive_precision)]
 const ARENSTORF_PERIOD: f64 = 17.0652165601579625588917206249;
-
-fn lorenz(_t: f64, y: &[f64; 3], dy: &mut [f64; 3]) -> Res {
-    let (s, r, b) = (10.0, 28.0, 8.0 / 3.0);
-    dy[0] = s * (y[1] - y[0]);
-    dy[1] = y[0] * (r - y[2]) - y[1];
-    dy[2] = y[0] * y[1] - b * y[2];
-    Ok(())
-}
 
 fn van_der_pol(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) -> Res {
     let mu = 1.0;

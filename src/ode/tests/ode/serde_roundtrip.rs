@@ -1,17 +1,8 @@
 //! Serialisation round trip (JSON and a binary format) and bit-identical continuation.
 
 use ode::{Dopri5, Options};
-use std::convert::Infallible;
 
-type Res = Result<(), Infallible>;
-
-fn lorenz(_t: f64, y: &[f64; 3], dy: &mut [f64; 3]) -> Res {
-    let (s, r, b) = (10.0, 28.0, 8.0 / 3.0);
-    dy[0] = s * (y[1] - y[0]);
-    dy[1] = y[0] * (r - y[2]) - y[1];
-    dy[2] = y[0] * y[1] - b * y[2];
-    Ok(())
-}
+use crate::{lorenz, Res};
 
 /// Bit patterns of everything observable.
 fn fingerprint<const N: usize>(d: &Dopri5<N>) -> Vec<u64> {
@@ -39,6 +30,12 @@ fn continue_run(mut d: Dopri5<3>) -> Vec<u64> {
     out
 }
 
+/// `restored`, read back from `d`'s serialization, is `d` to the bit and continues as `d` does.
+fn assert_restored(d: Dopri5<3>, restored: Dopri5<3>) {
+    assert_eq!(fingerprint(&d), fingerprint(&restored));
+    assert_eq!(continue_run(d), continue_run(restored));
+}
+
 fn mid_run() -> Dopri5<3> {
     let mut o = Options::new(1e-9, [1e-9, 2e-9, 3e-9]);
     o.h_max = f64::INFINITY; // must survive JSON too
@@ -58,11 +55,10 @@ fn json_round_trip_is_bit_exact_and_continues_identically() {
     let d = mid_run();
     let json = serde_json::to_string(&d).unwrap();
     let e: Dopri5<3> = serde_json::from_str(&json).unwrap();
-    assert_eq!(fingerprint(&d), fingerprint(&e));
     assert_eq!(e.options().h_max, f64::INFINITY);
     // Re-serialising gives the same text.
     assert_eq!(serde_json::to_string(&e).unwrap(), json);
-    assert_eq!(continue_run(d.clone()), continue_run(e));
+    assert_restored(d, e);
 }
 
 #[test]
@@ -70,8 +66,7 @@ fn binary_round_trip_is_bit_exact_and_continues_identically() {
     let d = mid_run();
     let bytes = postcard::to_stdvec(&d).unwrap();
     let e: Dopri5<3> = postcard::from_bytes(&bytes).unwrap();
-    assert_eq!(fingerprint(&d), fingerprint(&e));
-    assert_eq!(continue_run(d), continue_run(e));
+    assert_restored(d, e);
 }
 
 #[test]

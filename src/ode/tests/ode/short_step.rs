@@ -4,15 +4,8 @@
 //! tolerance, and keeps the step size.
 
 use ode::{Dopri5, ShortMethod};
-use std::convert::Infallible;
 
-type Res = Result<(), Infallible>;
-
-fn oscillator(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) -> Res {
-    dy[0] = y[1];
-    dy[1] = -y[0];
-    Ok(())
-}
+use crate::oscillator;
 
 /// Error of one short step of size h from (cos 0, -sin 0) against the exact solution.
 fn one_step_error(method: ShortMethod, h: f64) -> f64 {
