@@ -4,14 +4,14 @@
 //! position and the time and held over the step (the coupling an FMU master with a
 //! one-step delay makes).
 //!
-//! Run with `cargo test --release -p environment-physics --test flight -- --nocapture` to
+//! Run with `cargo test --release -p environment-physics --test environment flight -- --nocapture` to
 //! see the numbers docs/environment.md quotes.
 
-use std::sync::Arc;
-
 use aerobot_physics::simulation::Simulation;
-use aerobot_physics::{EnvironmentModel, ExternalConvection, Inputs, Params};
+use aerobot_physics::{ExternalConvection, Inputs, Params};
 use environment_physics::{Environment, Params as EnvParams};
+
+use crate::{builtin, venus, with_builtin};
 
 /// What a flight did.
 #[derive(Debug)]
@@ -37,10 +37,8 @@ struct Flight {
 fn fly_nevada(edit: impl Fn(&mut Params)) -> Flight {
     let mut p = Params::nevada();
     edit(&mut p);
-    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap());
     let inputs = Inputs::default();
-    let mut sim =
-        Simulation::with_environment(&p, &inputs, 0.0, Some(Arc::clone(&env))).expect("Nevada initializes");
+    let mut sim = with_builtin(&p, &inputs);
     let n = 6 * 3600;
     let mut f = Flight {
         z_max: sim.outputs().z,
@@ -143,7 +141,7 @@ fn nevada_flight_2_in_the_environment() {
     assert!(t_off <= 60.0, "lift-off at {t_off} s");
     // The dawn air at the pad is the screen-level minimum of the day (Parton and Logan at
     // sunrise), far below the free atmosphere's 299.7 K there.
-    let e0 = Environment::new(&EnvParams::of_aerobot(&p)).unwrap().sample(0.0, p.z0, p.lat0, p.lon0).unwrap();
+    let e0 = builtin(&p).sample(0.0, p.z0, p.lat0, p.lon0).unwrap();
     assert!((e0.t_atm - p.t_air_min).abs() < 1.0, "dawn air {} K", e0.t_atm);
     // The rising sun and the warming ground lift it well above the launch site.
     assert!(max.z_max > 2000.0, "ceiling {:.0} m", max.z_max);
@@ -174,17 +172,9 @@ fn nodes_at_the_air_temperature_fly_through_the_slack_sp_on_the_pad() {
     assert!(air.z_max > 2000.0, "ceiling {:.0} m", air.z_max);
 }
 
-/// The Venus preset, read with the model's preset format.
-fn venus_preset() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).expect("presets/venus.toml");
-    let v = aerobot_physics::preset::Preset::from_toml(&text).expect("Venus preset parses").values;
-    (v.params, v.inputs)
-}
-
 #[test]
 fn venus_ten_days_from_local_sunset() {
-    let (p, mut inputs) = venus_preset();
+    let (p, mut inputs) = venus();
     let env = Environment::new(&EnvParams { lon0: p.lon0, ..EnvParams::venus() }).unwrap();
     env.sample(0.0, p.z0, p.lat0, p.lon0).unwrap().to_model_inputs(&mut inputs);
     let mut sim = Simulation::new(&p, &inputs, 0.0).expect("Venus preset initializes");
@@ -271,9 +261,8 @@ fn the_built_in_earth_wind_blows_the_aerobot() {
     // west at 10 m, a 1/7 power law; after 10 min of flight the aerobot moves east at the
     // wind of its height (drag couples it within a few per cent).
     let p = Params { wind_east_ref: 5.0, wind_shear_exponent: 1.0 / 7.0, ..Params::nevada() };
-    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap());
     let inputs = Inputs::default();
-    let mut sim = Simulation::with_environment(&p, &inputs, 0.0, Some(Arc::clone(&env))).unwrap();
+    let mut sim = with_builtin(&p, &inputs);
     for k in 1..=600 {
         sim.do_step(k as f64, &inputs).unwrap();
     }

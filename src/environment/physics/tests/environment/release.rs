@@ -1,21 +1,12 @@
 //! An airborne release in the built-in environment (docs/model.md, "Initialization"): the
 //! aerobot starts moving with the wind, its nodes steady in the air it moves with.
 //!
-//! `cargo test --release -p environment-physics --test release -- --nocapture` prints the
+//! `cargo test --release -p environment-physics --test environment release -- --nocapture` prints the
 //! numbers.
 
-use std::sync::Arc;
+use aerobot_physics::Params;
 
-use aerobot_physics::simulation::Simulation;
-use aerobot_physics::{EnvironmentModel, Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
-
-fn venus() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap().values;
-    (v.params, v.inputs)
-}
+use crate::{venus, with_builtin};
 
 /// The Venus aerobot released neutral at 55 km at local noon: its node temperatures start
 /// steady, it moves with the zonal wind, and it stays near its release height (released at
@@ -24,8 +15,7 @@ fn venus() -> (Params, Inputs) {
 fn a_venus_noon_release_starts_steady_and_moving_with_the_wind() {
     let (p, inputs) = venus();
     let p = Params { local_solar_time0: 12.0, z0: 55_000.0, free_lift0: 0.0, ..p };
-    let env: Arc<dyn EnvironmentModel> = Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap());
-    let mut sim = Simulation::with_environment(&p, &inputs, 0.0, Some(Arc::clone(&env))).unwrap();
+    let mut sim = with_builtin(&p, &inputs);
     let e = sim.evaluation().unwrap();
     let rates: Vec<f64> = e.dy[6..12].to_vec();
     let o = *sim.outputs();
