@@ -16,12 +16,10 @@
 //!
 //! Before the timings the bench prints, without timers: the internal steps, right-hand
 //! side evaluations and heap allocations per communication step (a counting global
-//! allocator wraps the system one; it counts every allocation of the process, so the
-//! count is taken around `do_step` calls only).
+//! allocator wraps the system one; testkit counts the bench thread's allocations, taken
+//! around `do_step` calls only).
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, OnceLock};
 
 use aerobot_physics::simulation::{Simulation, DEFAULT_SHORT_METHOD};
@@ -29,30 +27,8 @@ use aerobot_physics::{EnvironmentModel, Inputs, Params};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use environment_physics::{Environment, Params as EnvParams};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: testkit::CountingAllocator = testkit::CountingAllocator;
 
 /// Seconds of flight before the cruise measurements.
 const CRUISE_AFTER: f64 = 3600.0;
@@ -113,11 +89,7 @@ fn drifting(k: usize) -> Inputs {
 
 /// The Venus preset, read with the model's preset format (`aerobot_physics::preset`).
 fn venus() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v = aerobot_physics::preset::Preset::from_toml(&text)
-        .map(|p| p.values)
-        .unwrap_or_else(|e| panic!("presets/venus.toml: {e}"));
+    let v = testkit::preset("venus", aerobot_physics::preset::Preset::from_toml).values;
     (v.params, v.inputs)
 }
 
@@ -131,9 +103,9 @@ fn census(base: &Simulation, label: &str, dt: f64, n: usize, inputs: impl Fn(usi
     let t0 = sim.time();
     for k in 0..n {
         let u = inputs(k);
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        let report = sim.do_step(t0 + (k + 1) as f64 * dt, &u).expect("cruise step");
-        allocations += ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let (report, n) = testkit::count_allocations(|| sim.do_step(t0 + (k + 1) as f64 * dt, &u));
+        allocations += n;
+        let report = report.expect("cruise step");
         internal.push(report.internal_steps);
     }
     let ode = sim.integrator();

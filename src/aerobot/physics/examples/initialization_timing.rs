@@ -9,10 +9,7 @@ use aerobot_physics::simulation::Simulation;
 use aerobot_physics::{Inputs, Params};
 
 fn preset(name: &str) -> (Params, Inputs) {
-    let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
+    let v = testkit::preset(name, aerobot_physics::preset::Preset::from_toml).values;
     (v.params, v.inputs)
 }
 

@@ -5,15 +5,9 @@
 use aerobot_physics::design_range::{shape_range, DesignRange};
 use aerobot_physics::shape::{LoadGroups, ShapeLoad, ShapeModel};
 use aerobot_physics::simulation::{shape_table_for, Simulation};
-use aerobot_physics::{Inputs, Params};
+use aerobot_physics::Params;
 
-fn preset(name: &str) -> (Params, Inputs) {
-    let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
-    (v.params, v.inputs)
-}
+use crate::preset;
 
 fn variants(p: &Params) -> Vec<Params> {
     let d = DesignRange::of(p.planet);

@@ -89,12 +89,8 @@ fn forced_convection_reports_its_reynolds_number_and_the_paper_coefficient() {
 #[test]
 fn venus_float_reports_a_balloon_scale_rayleigh_number() {
     // The Venus preset with its environment from its inputs (held sun and fluxes).
-    let path = format!("{}/../../../presets/venus.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
-    let p = Params { environment: EnvironmentSource::Inputs, ..v.params };
-    let inputs = v.inputs;
+    let (p, inputs) = crate::preset("venus");
+    let p = Params { environment: EnvironmentSource::Inputs, ..p };
     let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
     sim.do_step(600.0, &inputs).unwrap();
     let o = *sim.outputs();

@@ -3,30 +3,14 @@
 //! terminal event, helium exhausted on one side, and a flight through sunset and
 //! sunrise, each with the preset's built-in environment as the FMU runs it.
 
-use std::sync::Arc;
-
 use aerobot_physics::simulation::{Simulation, StepError, StepReport};
-use aerobot_physics::{EnvironmentSource, Inputs, Outputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use aerobot_physics::{Inputs, Outputs, Params};
 
-fn preset(name: &str) -> (Params, Inputs) {
-    let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
-    (v.params, v.inputs)
-}
+use crate::preset;
 
-/// The simulation the FMU builds for `p`: with its built-in environment, if it has one.
+/// The simulation the FMU builds for `p`, which must initialize.
 fn simulation(p: &Params, i: &Inputs) -> Simulation {
-    let env = match p.environment {
-        EnvironmentSource::Builtin => {
-            Some(Arc::new(Environment::new(&EnvParams::of_aerobot(p)).expect("the preset's environment"))
-                as Arc<dyn aerobot_physics::environment::EnvironmentModel>)
-        }
-        EnvironmentSource::Inputs => None,
-    };
-    Simulation::with_environment(p, i, 0.0, env).expect("the preset initializes")
+    crate::simulation(p, i).expect("the preset initializes")
 }
 
 fn finite(o: &Outputs) -> bool {

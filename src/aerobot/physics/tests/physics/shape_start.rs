@@ -4,20 +4,11 @@
 //! "Convergence criteria"). Each start is the FMU's: the built-in environment of the
 //! preset (Venus enters at local sunset) and the launch in thermal equilibrium with it.
 
-use std::sync::Arc;
-
 use aerobot_physics::shape::ShapeLoad;
 use aerobot_physics::simulation::Simulation;
-use aerobot_physics::{EnvironmentSource, Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
+use aerobot_physics::{Inputs, Params};
 
-fn preset(name: &str) -> (Params, Inputs) {
-    let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
-    (v.params, v.inputs)
-}
+use crate::{preset, simulation};
 
 /// The shape model's load at the simulation's present state, and its output there (the
 /// shape the outputs' areas come from; g cancels out of the shape).
@@ -43,18 +34,6 @@ fn venus_neutral(p: &Params, km: u32, payload: f64, fittings: f64) -> Params {
         m_fittings: fittings * p.m_fittings,
         ..p.clone()
     }
-}
-
-/// The simulation the FMU would build for `p`: with its built-in environment, if it has one.
-fn simulation(p: &Params, i: &Inputs) -> Result<Simulation, aerobot_physics::simulation::ModelError> {
-    let env = match p.environment {
-        EnvironmentSource::Builtin => {
-            Some(Arc::new(Environment::new(&EnvParams::of_aerobot(p)).expect("the preset's environment"))
-                as Arc<dyn aerobot_physics::environment::EnvironmentModel>)
-        }
-        EnvironmentSource::Inputs => None,
-    };
-    Simulation::with_environment(p, i, 0.0, env)
 }
 
 fn start(p: &Params, i: &Inputs) {

@@ -519,10 +519,7 @@ fn the_external_atmosphere_mode_follows_the_same_flight_as_the_built_in_one() {
 
 #[test]
 fn a_venus_flight_drifts_around_the_planet_on_the_sphere() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml")).unwrap();
-    let aerobot_physics::ModelValues { params, inputs, .. } =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap().values;
+    let (params, inputs) = crate::preset("venus");
     // A 60 m/s east wind (the Venus superrotation at cloud level).
     let inputs = Inputs { wind_east: 60.0, ..inputs };
     let mut sim = Simulation::new(&params, &inputs, 0.0).unwrap();

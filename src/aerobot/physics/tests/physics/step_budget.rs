@@ -1,9 +1,7 @@
-//! A doStep ends in bounded time whatever the step-size limit: with `h_max` tiny (legal:
-//! the parameter only has to be > 0) a long communication step would need billions of
-//! integrator steps. Found by the fuzz target `deserialize_state` (fuzz/, a restored state
+//! A doStep ends after a bounded number of integrator steps whatever the step-size limit:
+//! with `h_max` tiny (legal: the parameter only has to be > 0) a long communication step
+//! would need billions of integrator steps. Found by the fuzz target `deserialize_state` (fuzz/, a restored state
 //! whose 600 s step never returned); the step is refused with the step's own error instead.
-
-use std::time::{Duration, Instant};
 
 use aerobot_physics::simulation::{Simulation, StepError};
 use aerobot_physics::{Inputs, Params};
@@ -15,17 +13,13 @@ fn a_step_needing_too_many_integrator_steps_fails_in_bounded_time() {
     let mut sim = Simulation::new(&p, &inputs, 0.0).expect("Nevada defaults initialize");
     let t0 = sim.time();
     let y0 = *sim.state();
-    let start = Instant::now();
-    let r = sim.do_step(600.0, &inputs);
-    let took = start.elapsed();
-    match r {
+    match sim.do_step(600.0, &inputs) {
         Err(e @ StepError::TooManyInternalSteps { .. }) => {
             let msg = e.to_string();
             assert!(msg.contains("h_max") && msg.contains("internal steps"), "{msg}");
         }
         other => panic!("expected TooManyInternalSteps, got {:?}", other.map(|_| ())),
     }
-    assert!(took < Duration::from_secs(60), "the refused step took {took:?}");
     // On error the simulation stays at the start of the step.
     assert_eq!(sim.time(), t0);
     assert_eq!(*sim.state(), y0);

@@ -1,24 +1,9 @@
 //! A flight that leaves its shape table's load range: the table is rebuilt over a wider
 //! range and the step goes on (docs/model.md, "Shape table range").
 
-use std::sync::Arc;
+use aerobot_physics::simulation::SavedSimulation;
 
-use aerobot_physics::simulation::{SavedSimulation, Simulation};
-use aerobot_physics::{Inputs, Params};
-use environment_physics::{Environment, Params as EnvParams};
-
-fn venus() -> (Params, Inputs) {
-    let path = format!("{}/../../../presets/venus.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
-    (v.params, v.inputs)
-}
-
-fn with_environment(p: &Params, i: &Inputs) -> Simulation {
-    let env = Arc::new(Environment::new(&EnvParams::of_aerobot(p)).expect("the preset's environment"));
-    Simulation::with_environment(p, i, 0.0, Some(env)).expect("the preset starts")
-}
+use crate::{builtin, preset, simulation};
 
 /// Pumping without stop from the bottom of the Venus design band sinks the aerobot below
 /// it, past the design-range table's densest load (at about 45 km). The step that leaves
@@ -27,11 +12,12 @@ fn with_environment(p: &Params, i: &Inputs) -> Simulation {
 /// table and continues bit for bit.
 #[test]
 fn a_descent_below_the_design_range_widens_the_shape_table() {
-    let (mut p, mut i) = venus();
+    let (mut p, mut i) = preset("venus");
     p.z0 = 52_000.0;
     p.free_lift0 = 0.0;
     i.pump_cmd = 1.0;
-    let mut sim = with_environment(&p, &i);
+    // The Venus preset's environment is its built-in one.
+    let mut sim = simulation(&p, &i).expect("the preset starts");
     let before = sim.shape().range().clone();
     let mut widenings = Vec::new();
     let dt = 60.0;
@@ -61,10 +47,7 @@ fn a_descent_below_the_design_range_widens_the_shape_table() {
     let bytes = postcard::to_stdvec(&sim).unwrap();
     let saved: SavedSimulation = postcard::from_bytes(&bytes).unwrap();
     let mut restored = saved.restore(None).expect("the widened table rebuilds");
-    restored.attach_environment(sim.environment().map(|_| {
-        Arc::new(Environment::new(&EnvParams::of_aerobot(&p)).unwrap())
-            as Arc<dyn aerobot_physics::environment::EnvironmentModel>
-    }));
+    restored.attach_environment(sim.environment().map(|_| builtin(&p)));
     assert_eq!(restored.shape().range(), &after);
     for k in 1..=60 {
         let t = sim.time() + dt;

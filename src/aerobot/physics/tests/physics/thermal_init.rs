@@ -74,13 +74,11 @@ fn free_lift_at_t0_is_free_lift0_in_both_modes() {
 
 #[test]
 fn venus_deployment_is_in_equilibrium() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).unwrap();
-    let v = aerobot_physics::preset::Preset::from_toml(&text).unwrap().values;
-    let sim = Simulation::new(&v.params, &v.inputs, 0.0).unwrap();
+    let (p, i) = crate::preset("venus");
+    let sim = Simulation::new(&p, &i, 0.0).unwrap();
     let r = rates(&sim);
     assert!(r.iter().all(|x| x.abs() < 1e-8), "{r:?}");
-    assert!((sim.outputs().free_lift - v.params.free_lift0).abs() < 1e-6);
+    assert!((sim.outputs().free_lift - p.free_lift0).abs() < 1e-6);
 }
 
 #[test]
@@ -123,14 +121,12 @@ fn low_density_releases_start_in_their_steady_state() {
         let (va, vb) = (v_zp(a), v_zp(b));
         Params { m_payload: a + (48.0 - va) * (b - a) / (vb - va), ..p }
     };
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let venus =
-        aerobot_physics::preset::Preset::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap().values;
+    let (venus, venus_inputs) = crate::preset("venus");
     let cases = [
         (light(9_400.0), Inputs::default()),
         (light(10_800.0), Inputs::default()),
-        (inputs_at(61_000.0, venus.params.clone()), venus.inputs),
-        (inputs_at(62_000.0, venus.params.clone()), venus.inputs),
+        (inputs_at(61_000.0, venus.clone()), venus_inputs),
+        (inputs_at(62_000.0, venus), venus_inputs),
     ];
     for (p, inputs) in cases {
         let sim = Simulation::new(&p, &inputs, 0.0);

@@ -19,16 +19,7 @@ use aerobot_physics::transfer::{orifice_mass_flow, pump_mass_flow};
 use aerobot_physics::{Inputs, Params, Planet};
 use std::f64::consts::PI;
 
-/// The Venus preset, read with the model's preset format (`aerobot_physics::preset`; the
-/// FMU's loader adds the variable table's range checks, tested in `aerobot-variables`).
-fn load_preset() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v = aerobot_physics::preset::Preset::from_toml(&text)
-        .map(|p| p.values)
-        .unwrap_or_else(|e| panic!("presets/venus.toml: {e}"));
-    (v.params, v.inputs)
-}
+use crate::preset;
 
 /// The design quantities derived from the preset.
 struct Design {
@@ -204,7 +195,7 @@ impl Design {
 }
 
 fn design() -> Design {
-    Design::new(load_preset().0)
+    Design::new(preset("venus").0)
 }
 
 const KM: f64 = 1000.0;
@@ -375,7 +366,7 @@ fn pump_and_vent_move_the_range_in_hours() {
 /// IR), and no direct sun (diffuse sources only, paper Section V).
 #[test]
 fn default_inputs_are_venus_diffuse() {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let d = Design::new(p);
     // The infrared brackets the blackbody flux of the air at an altitude within 1 km of z0
     // (where the aerobot floats with these inputs), net upwards.
@@ -438,7 +429,7 @@ fn fly(
 /// air), rises a few hundred metres and floats there, the SP well below its rating.
 #[test]
 fn dynamic_deployment_floats_near_55_km() {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let mut sim = Simulation::new(&p, &i, 0.0).expect("Venus preset initializes");
     fly(&mut sim, 2.0 * 3600.0, |_| i, |_| false);
     let o = *sim.outputs();
@@ -455,7 +446,7 @@ fn dynamic_deployment_floats_near_55_km() {
 /// 62.3 km ceiling) and stays there with the SP taut.
 #[test]
 fn dynamic_vent_climbs_to_62_km() {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let d = Design::new(p.clone());
     let m62 = d.split_at(62.0 * KM);
     let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
@@ -479,7 +470,7 @@ fn dynamic_vent_climbs_to_62_km() {
 /// step by `fly`).
 #[test]
 fn dynamic_pump_descends_to_52_km() {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let d = Design::new(p.clone());
     let m52 = d.split_at(52.0 * KM);
     let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
@@ -512,7 +503,7 @@ struct Excursion {
 /// holding, the inputs from `env` (given the commanded inputs and the last outputs): the
 /// e2e scenario of tests/e2e/test_physics.py.
 fn half_hour_then_hold(cmd: Inputs, hold: Inputs, env: impl Fn(&Inputs, &Outputs) -> Inputs) -> Excursion {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
     let mut e = Excursion {
         z_min: f64::INFINITY,
@@ -576,7 +567,7 @@ fn check_excursion(what: &str, e: &Excursion) {
 /// the ceiling and stays there with the SP taut and the ZP not bursting past it.
 #[test]
 fn dynamic_half_hour_vent_then_hold_stays_taut() {
-    let (_, i) = load_preset();
+    let (_, i) = preset("venus");
     let e = half_hour_then_hold(Inputs { vent_cmd: 1.0, ..i }, i, |u, _| *u);
     check_excursion("vent 30 min, constant inputs", &e);
     assert!(e.z_last_hour.0 > 60.0 * KM, "venting did not raise the float");
@@ -586,7 +577,7 @@ fn dynamic_half_hour_vent_then_hold_stays_taut() {
 /// run colder than by day, and the SP must still stay taut.
 #[test]
 fn dynamic_night_pump_then_hold_stays_taut() {
-    let (_, i) = load_preset();
+    let (_, i) = preset("venus");
     let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i };
     let e = half_hour_then_hold(Inputs { pump_cmd: 1.0, ..night }, night, environment);
     check_excursion("pump 30 min at night, IR following the air", &e);
@@ -596,7 +587,7 @@ fn dynamic_night_pump_then_hold_stays_taut() {
 /// taut.
 #[test]
 fn dynamic_night_vent_then_hold_stays_taut() {
-    let (_, i) = load_preset();
+    let (_, i) = preset("venus");
     let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i };
     let e = half_hour_then_hold(Inputs { vent_cmd: 1.0, ..night }, night, environment);
     check_excursion("vent 30 min at night, IR following the air", &e);
