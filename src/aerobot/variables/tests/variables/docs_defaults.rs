@@ -4,25 +4,19 @@
 //! cell differs from the table, when a parameter or input is missing or a row names no
 //! variable, so a default cannot drift from its documentation.
 //!
-//! `AEROBOT_BLESS_DOCS=1 cargo test -p aerobot-variables --test docs_defaults` rewrites
+//! `AEROBOT_BLESS_DOCS=1 cargo test -p aerobot-variables --test variables docs_defaults` rewrites
 //! the generated cells (each row's last, hand-written cell, its source or reason, is kept;
 //! a new row starts with the variable's description). tests/e2e/test_venus_design.py
 //! compares the same cells with the built FMUs' modelDescription.xml.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 
 use aerobot_physics::ModelValues;
 use aerobot_variables::{enumerations, load_preset, table};
 use model_description::{Causality, Entry, Value};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../..")
-}
-
 fn venus() -> ModelValues {
-    let text = std::fs::read_to_string(root().join("presets/venus.toml")).expect("presets/venus.toml");
-    load_preset(&text).expect("the Venus preset loads")
+    testkit::preset("venus", load_preset)
 }
 
 /// A value as the docs write it: Reals in the variable's unit with Rust's shortest
@@ -85,7 +79,7 @@ fn blocks() -> Vec<(&'static str, Block)> {
 
 fn markers(id: &str) -> (String, String) {
     (
-        format!("<!-- generated: {id} (src/aerobot/variables/tests/docs_defaults.rs) -->"),
+        format!("<!-- generated: {id} (src/aerobot/variables/tests/variables/docs_defaults.rs) -->"),
         format!("<!-- end generated: {id} -->"),
     )
 }
@@ -120,7 +114,7 @@ fn documented_defaults_are_the_variable_tables() {
     let bless = std::env::var_os("AEROBOT_BLESS_DOCS").is_some();
     let mut failures = Vec::new();
     for (path, block) in blocks() {
-        let file = root().join(path);
+        let file = testkit::repo_root().join(path);
         let doc = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{path}: {e}"));
         let (before, inside, after) = split(&doc, block.id, path);
         let ncols = 3 + block.rows[0].2.len();

@@ -469,14 +469,9 @@ fn xml_escapes_text() {
     assert_eq!(parse(&text).root_element().attribute("description"), Some("5 < 6 & \"quoted\""));
 }
 
-fn preset_path(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../presets").join(name)
-}
-
 #[test]
 fn nevada_preset_is_exactly_the_defaults() {
-    let text = std::fs::read_to_string(preset_path("nevada.toml")).unwrap();
-    let p = aerobot::parse_preset(&text).unwrap();
+    let p = testkit::preset("nevada", aerobot::parse_preset);
     assert_eq!(p.values.params, Params::nevada());
     assert_eq!(p.values.inputs, Inputs::default());
     assert_eq!(p.name, "Nevada prototype");
@@ -488,8 +483,7 @@ fn nevada_preset_is_exactly_the_defaults() {
 
 #[test]
 fn venus_preset_loads() {
-    let text = std::fs::read_to_string(preset_path("venus.toml")).unwrap();
-    let p = aerobot::parse_preset(&text).unwrap();
+    let p = testkit::preset("venus", aerobot::parse_preset);
     assert_eq!(p.values.params.planet, aerobot_physics::Planet::Venus);
     assert_eq!(2.0 * p.values.params.r_zp_top, 12.5);
     assert_eq!(p.values.params.r_zp_bottom, p.values.params.r_sp);
@@ -517,9 +511,9 @@ fn preset_round_trip() {
     let p = aerobot::parse_preset(&text).unwrap();
     assert_eq!(p, preset, "{text}");
     // The shipped presets round-trip too.
-    for file in ["nevada.toml", "venus.toml"] {
-        let original = aerobot::parse_preset(&std::fs::read_to_string(preset_path(file)).unwrap()).unwrap();
-        assert_eq!(aerobot::parse_preset(&original.to_toml().unwrap()).unwrap(), original, "{file}");
+    for name in ["nevada", "venus"] {
+        let original = testkit::preset(name, aerobot::parse_preset);
+        assert_eq!(aerobot::parse_preset(&original.to_toml().unwrap()).unwrap(), original, "{name}");
     }
     assert!(text.contains("planet = \"venus\""), "{text}");
     assert!(text.contains("external_convection = \"max\""), "{text}");
