@@ -1,50 +1,18 @@
 //! doStep, fmi2SetReal and fmi2GetReal of the aerobot allocate nothing (docs/requirements.md
 //! section 7), in cruise, with the inputs held and with an input changed before every step,
-//! for both environment sources: a counting global allocator around the C ABI calls.
+//! for both environment sources: testkit's counting global allocator around the C ABI calls.
 
 #[path = "../../../fmi2/tests/common/mod.rs"]
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::ptr::null;
 
 use aerobot::*;
 use fmi2::ffi::*;
 use fmi2::Fmi2Model;
 
-struct Counting;
-
-thread_local! {
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc_zeroed(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
 #[global_allocator]
-static A: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = COUNT.with(|c| c.get());
-    let r = f();
-    (COUNT.with(|c| c.get()) - before, r)
-}
+static ALLOC: testkit::CountingAllocator = testkit::CountingAllocator;
 
 const ENVIRONMENT: fmi2ValueReference = 104;
 const VENT_CMD: fmi2ValueReference = 2;
@@ -56,7 +24,7 @@ const OUTPUTS: [fmi2ValueReference; 10] = [200, 201, 214, 215, 220, 221, 230, 23
 /// aerobot with `environment` (1 builtin, 2 inputs), each a doStep then a getReal of 10
 /// outputs, with `changing` the input (E_ir_down, or vent_cmd with the built-in
 /// environment, which does not read the flux inputs) set to a new value before every step.
-fn count(environment: i32, changing: bool, steps: usize) -> usize {
+fn count(environment: i32, changing: bool, steps: usize) -> u64 {
     let cap = Box::<common::Capture>::default();
     let cb = common::callbacks(&*cap);
     let guid = Aerobot::guid(None).expect("the library's GUID");
@@ -77,7 +45,7 @@ fn count(environment: i32, changing: bool, steps: usize) -> usize {
         }
         let (vr, base) = if environment == 2 { (E_IR_DOWN, 370.0) } else { (VENT_CMD, 0.0) };
         let mut out = [0.0; 10];
-        let (count, ok) = allocations(|| {
+        let (ok, count) = testkit::count_allocations(|| {
             let mut ok = true;
             for i in 0..steps {
                 if changing {
@@ -91,6 +59,7 @@ fn count(environment: i32, changing: bool, steps: usize) -> usize {
             ok
         });
         assert!(ok, "{:?}", cap.messages());
+        testkit::assert_counting();
         assert!(out.iter().all(|v| v.is_finite()) && out[0] > 1300.0, "{out:?}");
         fmi2FreeInstance(c);
         count

@@ -1,46 +1,10 @@
 //! The doStep path, and setting inputs and reading outputs, allocate nothing in the layer
-//! (with logging of the categories involved off, the default). Measured with a counting
-//! global allocator around the calls.
+//! (with logging of the categories involved off, the default). Measured with the counting
+//! global allocator (main.rs) around the calls.
 
-mod common;
+use testkit::count_allocations;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::ptr::null;
-
-use common::lag::{self, Lag};
-use fmi2::ffi::*;
-
-fmi2::export_fmi2!(Lag);
-
-struct Counting;
-
-thread_local! {
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static A: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = COUNT.with(|c| c.get());
-    let r = f();
-    (COUNT.with(|c| c.get()) - before, r)
-}
+use super::*;
 
 #[test]
 fn do_step_set_and_get_do_not_allocate() {
@@ -53,7 +17,7 @@ fn do_step_set_and_get_do_not_allocate() {
         fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
         fmi2EnterInitializationMode(c);
         fmi2ExitInitializationMode(c);
-        let (count, ok) = allocations(|| {
+        let (ok, count) = count_allocations(|| {
             let mut t = 0.0;
             let mut ok = true;
             for i in 0..1000 {
@@ -69,6 +33,7 @@ fn do_step_set_and_get_do_not_allocate() {
             ok
         });
         assert!(ok, "{:?}", cap.messages());
+        testkit::assert_counting();
         assert_eq!(count, 0, "allocations in 1000 x (fmi2SetReal, fmi2DoStep, fmi2GetReal)");
 
         // With a debug category on, messages are formatted into the instance's buffer,
@@ -82,7 +47,7 @@ fn do_step_set_and_get_do_not_allocate() {
             t += 0.01;
         }
         cap.take();
-        let (count, _) = allocations(|| {
+        let ((), count) = count_allocations(|| {
             for _ in 0..100 {
                 fmi2DoStep(c, t, 0.01, fmi2False);
                 t += 0.01;
@@ -92,8 +57,8 @@ fn do_step_set_and_get_do_not_allocate() {
         // (4 Strings, and the Vec of records grows a few times): that is all there is.
         let logged = cap.take().len();
         assert_eq!(logged, 100);
-        let vec_growth = (logged as f64).log2().ceil() as usize + 1;
-        assert!(count <= 4 * logged + vec_growth, "{count} allocations for {logged} logged steps");
+        let vec_growth = (logged as f64).log2().ceil() as u64 + 1;
+        assert!(count <= 4 * logged as u64 + vec_growth, "{count} allocations for {logged} logged steps");
         fmi2FreeInstance(c);
     }
 }

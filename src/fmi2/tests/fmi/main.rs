@@ -2,6 +2,7 @@
 //!
 //! One test binary, one module per area; the importer-side helpers shared by all are here.
 
+mod alloc;
 #[path = "../common/mod.rs"]
 mod common;
 mod cosim;
@@ -20,6 +21,10 @@ use common::*;
 use fmi2::ffi::*;
 
 fmi2::export_fmi2!(Lag);
+
+// alloc counts the test's own thread (testkit's counter is per thread).
+#[global_allocator]
+static ALLOC: testkit::CountingAllocator = testkit::CountingAllocator;
 
 /// An instance with its own log capture.
 struct Fmu {
