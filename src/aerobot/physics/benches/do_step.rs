@@ -24,7 +24,8 @@ use std::sync::{Arc, OnceLock};
 
 use aerobot_physics::simulation::{Simulation, DEFAULT_SHORT_METHOD};
 use aerobot_physics::{EnvironmentModel, Inputs, Params};
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use criterion::measurement::WallTime;
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkGroup, Criterion, Throughput};
 use environment_physics::{Environment, Params as EnvParams};
 
 #[global_allocator]
@@ -191,73 +192,63 @@ fn do_step(c: &mut Criterion) {
     });
     single.finish();
 
-    const RUN: usize = 100;
-    let mut run = c.benchmark_group("100 consecutive do_steps from the cruise state");
-    run.throughput(Throughput::Elements(RUN as u64));
+    let held = vec![inputs; RUN];
+    let mut run = consecutive_group(c, "100 consecutive do_steps from the cruise state");
     for dt in [0.1, 1.0, 10.0] {
-        run.bench_function(format!("dt = {dt} s, inputs unchanged"), |b| {
-            b.iter_batched_ref(
-                || base.clone(),
-                |sim| {
-                    for k in 1..=RUN {
-                        black_box(sim.do_step(t0 + k as f64 * dt, &inputs).unwrap());
-                    }
-                },
-                BatchSize::LargeInput,
-            )
-        });
+        consecutive(&mut run, format!("dt = {dt} s, inputs unchanged"), base, dt, &held);
     }
     let schedule: Vec<Inputs> = (0..RUN).map(drifting).collect();
-    run.bench_function("dt = 1 s, an input changes every step", |b| {
+    consecutive(&mut run, "dt = 1 s, an input changes every step".into(), base, 1.0, &schedule);
+    run.finish();
+
+    let builtin = cruise_builtin();
+    let mut g =
+        consecutive_group(c, "100 consecutive do_steps, Nevada with the built-in environment after 1 h");
+    for dt in [1.0, 10.0] {
+        consecutive(&mut g, format!("dt = {dt} s"), builtin, dt, &held);
+    }
+    g.finish();
+
+    let venus = venus_cruise();
+    let held = vec![*venus.inputs(); RUN];
+    let mut g = consecutive_group(c, "100 consecutive do_steps, Venus after 1 h");
+    for dt in [1.0, 60.0] {
+        consecutive(&mut g, format!("dt = {dt} s, inputs unchanged"), venus, dt, &held);
+    }
+    g.finish();
+}
+
+/// Communication steps per iteration of the consecutive-step benches.
+const RUN: usize = 100;
+
+/// A group of `RUN`-step benches, its throughput counted in communication steps.
+fn consecutive_group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut g = c.benchmark_group(name);
+    g.throughput(Throughput::Elements(RUN as u64));
+    g
+}
+
+/// Times consecutive `do_step`s of `dt` from a fresh clone of `base` (not timed), step k
+/// with `schedule[k]`.
+fn consecutive(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    label: String,
+    base: &Simulation,
+    dt: f64,
+    schedule: &[Inputs],
+) {
+    let t0 = base.time();
+    g.bench_function(label, |b| {
         b.iter_batched_ref(
             || base.clone(),
             |sim| {
                 for (k, u) in schedule.iter().enumerate() {
-                    black_box(sim.do_step(t0 + (k + 1) as f64, u).unwrap());
+                    black_box(sim.do_step(t0 + (k + 1) as f64 * dt, u).unwrap());
                 }
             },
             BatchSize::LargeInput,
         )
     });
-    run.finish();
-
-    let builtin = cruise_builtin();
-    let tb = builtin.time();
-    let mut g = c.benchmark_group("100 consecutive do_steps, Nevada with the built-in environment after 1 h");
-    g.throughput(Throughput::Elements(RUN as u64));
-    for dt in [1.0, 10.0] {
-        g.bench_function(format!("dt = {dt} s"), |b| {
-            b.iter_batched_ref(
-                || builtin.clone(),
-                |sim| {
-                    for k in 1..=RUN {
-                        black_box(sim.do_step(tb + k as f64 * dt, &inputs).unwrap());
-                    }
-                },
-                BatchSize::LargeInput,
-            )
-        });
-    }
-    g.finish();
-
-    let venus = venus_cruise();
-    let (tv, held) = (venus.time(), *venus.inputs());
-    let mut g = c.benchmark_group("100 consecutive do_steps, Venus after 1 h");
-    g.throughput(Throughput::Elements(RUN as u64));
-    for dt in [1.0, 60.0] {
-        g.bench_function(format!("dt = {dt} s, inputs unchanged"), |b| {
-            b.iter_batched_ref(
-                || venus.clone(),
-                |sim| {
-                    for k in 1..=RUN {
-                        black_box(sim.do_step(tv + k as f64 * dt, &held).unwrap());
-                    }
-                },
-                BatchSize::LargeInput,
-            )
-        });
-    }
-    g.finish();
 }
 
 /// `E_ir_down` of `held` alternately times 1.001 and its value (the coupled case of
@@ -271,10 +262,8 @@ fn alternating(held: &Inputs, k: usize) -> Inputs {
 /// with the default short steps after an input change and with DOPRI5 steps only (the
 /// stepping without the short step), for Nevada (environment from the inputs) and Venus.
 fn step_to(c: &mut Criterion) {
-    const RUN: usize = 100;
     let cases: [(&str, &'static Simulation); 2] = [("Nevada", cruise()), ("Venus", venus_cruise())];
-    let mut g = c.benchmark_group("step_to, 100 consecutive steps of 1 s in cruise");
-    g.throughput(Throughput::Elements(RUN as u64));
+    let mut g = consecutive_group(c, "step_to, 100 consecutive steps of 1 s in cruise");
     for (preset, base) in cases {
         let (t0, held) = (base.time(), *base.inputs());
         let schedule: Vec<Inputs> = (0..RUN).map(|k| alternating(&held, k)).collect();
