@@ -136,18 +136,20 @@ fn helium_is_conserved_by_pump_and_vent_and_they_follow_eq3_and_eq4() {
     assert!(o.pump_energy > 0.0);
 }
 
+/// The default aerobot with films that neither absorb sunlight nor exchange infrared.
+fn without_radiation() -> Params {
+    Params { alpha_zp: 0.0, eps_zp: 0.0, eps_sp: 0.0, ..Params::default() }
+}
+
 fn adiabatic_params() -> Params {
     Params {
         convection_scale: 0.0,
         gas_ir_emissivity: 0.0,
-        alpha_zp: 0.0,
-        eps_zp: 0.0,
-        eps_sp: 0.0,
         rtol: 1e-9,
         // Helium cools faster than the air as it climbs adiabatically: a larger free lift
         // keeps it climbing long enough.
         free_lift0: 3.0,
-        ..Params::default()
+        ..without_radiation()
     }
 }
 
@@ -180,12 +182,9 @@ fn without_heat_transfer_the_zp_gas_follows_its_adiabat() {
 #[test]
 fn without_radiation_every_node_relaxes_to_the_air_temperature() {
     let p = Params {
-        alpha_zp: 0.0,
-        eps_zp: 0.0,
-        eps_sp: 0.0,
         gas_ir_emissivity: 0.0,
         external_convection: ExternalConvection::Max,
-        ..Params::default()
+        ..without_radiation()
     };
     let inputs = Inputs::default();
     let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
@@ -223,12 +222,9 @@ fn steady_ascent_rate_matches_the_drag_balance_on_the_current_top_area() {
     // Thermally neutral (no radiation, strong convection): the free lift stays nearly
     // constant and the ascent is quasi-steady.
     let p = Params {
-        alpha_zp: 0.0,
-        eps_zp: 0.0,
-        eps_sp: 0.0,
         convection_scale: 20.0,
         external_convection: ExternalConvection::Max,
-        ..Params::default()
+        ..without_radiation()
     };
     let inputs = Inputs::default();
     let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
@@ -354,14 +350,7 @@ fn a_heavy_balloon_rests_on_the_ground_and_lifts_off_when_vented() {
     // A balloon trimmed heavy at the launch site stays on the ground (no radiation: the
     // free lift stays what it was trimmed to). Its SP holds 6 kPa, enough helium for the
     // vent to lift it off.
-    let p = Params {
-        free_lift0: -0.2,
-        dp_sp0: 6000.0,
-        alpha_zp: 0.0,
-        eps_zp: 0.0,
-        eps_sp: 0.0,
-        ..Params::default()
-    };
+    let p = Params { free_lift0: -0.2, dp_sp0: 6000.0, ..without_radiation() };
     let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..Inputs::default() };
     let mut sim = Simulation::new(&p, &night, 0.0).unwrap();
     run(&mut sim, 600.0, 1.0, &night, |s| {

@@ -441,28 +441,36 @@ fn dynamic_deployment_floats_near_55_km() {
     }
 }
 
+/// The preset from its launch at 55 km with its inputs `commanded` until the SP's helium
+/// mass has `reached` the target, then 2 h with the preset's inputs: the outputs then
+/// and the hours the command took. The helium (ZP + SP) must be conserved against the
+/// launch fill (the equilibrium launch state fills for the free lift at its own gas
+/// temperatures, not the sizing's air temperature).
+fn command_then_hold(commanded: impl Fn(&mut Inputs), reached: impl Fn(f64) -> bool) -> (Outputs, f64) {
+    let (p, i) = preset("venus");
+    let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
+    let m_he0 = sim.outputs().m_zp + sim.outputs().m_sp;
+    let mut command = i;
+    commanded(&mut command);
+    fly(&mut sim, 4.0 * 3600.0, |o| environment(&command, o), |o| reached(o.m_sp));
+    let hours = sim.time() / 3600.0;
+    assert!(reached(sim.outputs().m_sp), "too slow: m_SP {} kg", sim.outputs().m_sp);
+    fly(&mut sim, 2.0 * 3600.0, |o| environment(&i, o), |_| false);
+    let o = *sim.outputs();
+    assert!((o.m_zp + o.m_sp - m_he0).abs() < 1e-9 * m_he0, "helium not conserved");
+    (o, hours)
+}
+
 /// Vent from 55 km until the SP holds the static 62 km split, then close the vent: the
 /// aerobot climbs to about 62 km (by day, with the ZP gas warmer than the air, to the
 /// 62.3 km ceiling) and stays there with the SP taut.
 #[test]
 fn dynamic_vent_climbs_to_62_km() {
-    let (p, i) = preset("venus");
-    let d = Design::new(p.clone());
-    let m62 = d.split_at(62.0 * KM);
-    let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
-    // Conservation against the launch fill (the equilibrium launch state fills for the
-    // free lift at its own gas temperatures, not the sizing's air temperature).
-    let m_he0 = sim.outputs().m_zp + sim.outputs().m_sp;
-    let venting = Inputs { vent_cmd: 1.0, ..i };
-    fly(&mut sim, 4.0 * 3600.0, |o| environment(&venting, o), |o| o.m_sp <= m62);
-    let t_vent = sim.time();
-    assert!(sim.outputs().m_sp <= m62, "vent too slow: m_SP {} kg", sim.outputs().m_sp);
-    fly(&mut sim, 2.0 * 3600.0, |o| environment(&i, o), |_| false);
-    let o = *sim.outputs();
-    println!("vented in {:.2} h; 2 h later: {o:?}", t_vent / 3600.0);
+    let m62 = design().split_at(62.0 * KM);
+    let (o, hours) = command_then_hold(|i| i.vent_cmd = 1.0, |m_sp| m_sp <= m62);
+    println!("vented in {hours:.2} h; 2 h later: {o:?}");
     assert!((61_500.0..=62_600.0).contains(&o.z), "z {} m", o.z);
     assert!(o.dp_sp > 0.0 && !o.sp_slack, "SP gauge {} Pa", o.dp_sp);
-    assert!((o.m_zp + o.m_sp - m_he0).abs() < 1e-9 * m_he0, "helium not conserved");
 }
 
 /// Pump from 55 km until the SP holds the static 52 km split, then stop: the aerobot
@@ -470,23 +478,11 @@ fn dynamic_vent_climbs_to_62_km() {
 /// step by `fly`).
 #[test]
 fn dynamic_pump_descends_to_52_km() {
-    let (p, i) = preset("venus");
-    let d = Design::new(p.clone());
-    let m52 = d.split_at(52.0 * KM);
-    let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
-    // Conservation against the launch fill (the equilibrium launch state fills for the
-    // free lift at its own gas temperatures, not the sizing's air temperature).
-    let m_he0 = sim.outputs().m_zp + sim.outputs().m_sp;
-    let pumping = Inputs { pump_cmd: 1.0, ..i };
-    fly(&mut sim, 4.0 * 3600.0, |o| environment(&pumping, o), |o| o.m_sp >= m52);
-    let t_pump = sim.time();
-    assert!(sim.outputs().m_sp >= m52, "pump too slow: m_SP {} kg", sim.outputs().m_sp);
-    fly(&mut sim, 2.0 * 3600.0, |o| environment(&i, o), |_| false);
-    let o = *sim.outputs();
-    println!("pumped in {:.2} h; 2 h later: {o:?}", t_pump / 3600.0);
+    let m52 = design().split_at(52.0 * KM);
+    let (o, hours) = command_then_hold(|i| i.pump_cmd = 1.0, |m_sp| m_sp >= m52);
+    println!("pumped in {hours:.2} h; 2 h later: {o:?}");
     assert!((51_000.0..=53_000.0).contains(&o.z), "z {} m", o.z);
-    assert!(o.dp_sp > 0.0 && o.dp_sp < p.dp_sp_max, "SP gauge {} Pa", o.dp_sp);
-    assert!((o.m_zp + o.m_sp - m_he0).abs() < 1e-9 * m_he0, "helium not conserved");
+    assert!(o.dp_sp > 0.0 && o.dp_sp < preset("venus").0.dp_sp_max, "SP gauge {} Pa", o.dp_sp);
 }
 
 /// Extremes of a flight: altitude range, lowest SP gauge pressure, whether the SP ever went
