@@ -326,10 +326,9 @@ fn nan_in_rhs_is_an_error_and_state_is_intact() {
 #[test]
 fn infinite_error_estimate_is_an_error() {
     // Absurdly small atol with rtol = 0: (e/sk)² overflows.
-    let mut o = Options::scalar(0.0, 1e-300);
-    o.h_init = 0.5;
     // Start at t = 1: the step-size underflow limit is relative to |t|.
-    let mut d = Dopri5::with_options(1.0, [1.0, 0.0], o);
+    let mut d =
+        Dopri5::with_options(1.0, [1.0, 0.0], Options { h_init: 0.5, ..Options::scalar(0.0, 1e-300) });
     let err = d.step(&mut oscillator, 10.0).unwrap_err();
     assert!(
         matches!(err, IntegratorError::NonFinite { quantity: "error estimate", index: None, .. }),
@@ -343,9 +342,7 @@ fn infinite_error_estimate_is_an_error() {
 fn an_overflowing_trial_is_rejected_and_a_shorter_step_taken() {
     // A trial solution that overflows is no step (its error norm could even look small):
     // the attempt is rejected and a shorter, finite step is taken instead.
-    let mut o = Options::scalar(1e-6, 1e-6);
-    o.h_init = 1e3;
-    let mut d = Dopri5::with_options(0.0, [0.0], o);
+    let mut d = Dopri5::with_options(0.0, [0.0], Options { h_init: 1e3, ..Options::scalar(1e-6, 1e-6) });
     let mut f = |_t: f64, _y: &[f64; 1], dy: &mut [f64; 1]| -> Res {
         dy[0] = 1e307;
         Ok(())
@@ -358,9 +355,7 @@ fn an_overflowing_trial_is_rejected_and_a_shorter_step_taken() {
 #[test]
 fn blow_up_gives_step_size_underflow_with_state_intact() {
     // y' = y², y(0) = 1: y = 1/(1 − t) blows up at t = 1.
-    let mut o = Options::scalar(1e-8, 1e-8);
-    o.h_min = 1e-10;
-    let mut d = Dopri5::with_options(0.0, [1.0], o);
+    let mut d = Dopri5::with_options(0.0, [1.0], Options { h_min: 1e-10, ..Options::scalar(1e-8, 1e-8) });
     let mut f = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| -> Res {
         dy[0] = y[0] * y[0];
         Ok(())
@@ -385,9 +380,11 @@ fn blow_up_gives_step_size_underflow_with_state_intact() {
 
 #[test]
 fn too_many_steps_stops_at_last_accepted_step_and_can_continue() {
-    let mut o = Options::scalar(1e-10, 1e-10);
-    o.max_steps_per_call = 5;
-    let mut d = Dopri5::with_options(0.0, [1.0, 0.0], o);
+    let mut d = Dopri5::with_options(
+        0.0,
+        [1.0, 0.0],
+        Options { max_steps_per_call: 5, ..Options::scalar(1e-10, 1e-10) },
+    );
     let err = d.integrate_to(&mut oscillator, 100.0).unwrap_err();
     assert!(matches!(err, IntegratorError::TooManySteps { max_steps: 5, .. }), "{err:?}");
     assert!(err.to_string().contains("max_steps_per_call = 5"));
@@ -454,9 +451,7 @@ fn invalid_inputs_are_reported_by_name() {
 
 #[test]
 fn h_max_is_honoured() {
-    let mut o = Options::scalar(1e-3, 1e-3);
-    o.h_max = 0.01;
-    let mut d = Dopri5::with_options(0.0, [1.0, 0.0], o);
+    let mut d = Dopri5::with_options(0.0, [1.0, 0.0], Options { h_max: 0.01, ..Options::scalar(1e-3, 1e-3) });
     while d.t() < 1.0 {
         let info = d.step(&mut oscillator, 1.0).unwrap();
         assert!(info.h <= 0.01);
@@ -467,9 +462,8 @@ fn h_max_is_honoured() {
 
 #[test]
 fn beta_zero_classical_controller_also_works() {
-    let mut o = Options::scalar(1e-8, 1e-10);
-    o.beta = 0.0;
-    let mut d = Dopri5::with_options(0.0, [1.0, 1.0, 1.0], o);
+    let mut d =
+        Dopri5::with_options(0.0, [1.0, 1.0, 1.0], Options { beta: 0.0, ..Options::scalar(1e-8, 1e-10) });
     let mut p = Dopri5::new(0.0, [1.0, 1.0, 1.0], 1e-8, [1e-10; 3]);
     let ya = d.integrate_to(&mut lorenz, 1.0).unwrap();
     let yb = p.integrate_to(&mut lorenz, 1.0).unwrap();
@@ -506,9 +500,8 @@ fn error_type_implements_std_error() {
 fn rejected_attempts_do_not_touch_the_accepted_state() {
     // A far too large first step is rejected several times; the step finally accepted starts
     // from the untouched initial state.
-    let mut o = Options::scalar(1e-10, 1e-10);
-    o.h_init = 2.0;
-    let mut d = Dopri5::with_options(0.0, [1.0, 0.0], o);
+    let mut d =
+        Dopri5::with_options(0.0, [1.0, 0.0], Options { h_init: 2.0, ..Options::scalar(1e-10, 1e-10) });
     let info = d.step(&mut oscillator, 10.0).unwrap();
     assert!(info.rejected >= 3, "{info:?}");
     assert_eq!(d.n_reject(), info.rejected as u64);
