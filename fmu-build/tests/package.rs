@@ -26,14 +26,6 @@ fn linux64(lib: Vec<u8>) -> BTreeMap<String, Vec<u8>> {
     BTreeMap::from([("linux64".to_string(), lib)])
 }
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
-}
-
-fn read_preset(name: &str) -> String {
-    std::fs::read_to_string(root().join("presets").join(name)).unwrap()
-}
-
 fn tmpdir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("fmu-build-test-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -56,7 +48,7 @@ fn unzip(bytes: &[u8]) -> BTreeMap<String, (Vec<u8>, Option<u32>, zip::DateTime)
 #[test]
 fn archive_has_the_fmi_layout() {
     let docs = vec!["# Model\n\nThe ZP gas: $m c_p dT/dt = q$.\n".to_string()];
-    let c = contents(&read_preset("nevada.toml"), linux64(fake_library()), &docs).unwrap();
+    let c = contents(&testkit::preset_text("nevada"), linux64(fake_library()), &docs).unwrap();
     let files = archive_files(&c).unwrap();
     let names: Vec<&str> = files.keys().map(|s| s.as_str()).collect();
     assert_eq!(
@@ -68,13 +60,13 @@ fn archive_has_the_fmi_layout() {
             "resources/preset.toml"
         ]
     );
-    assert_eq!(files["resources/preset.toml"], read_preset("nevada.toml").as_bytes());
+    assert_eq!(files["resources/preset.toml"], testkit::preset_text("nevada").as_bytes());
     assert_eq!(files["binaries/linux64/aerobot.so"], fake_library());
 
     // The XML is the one the binary will reproduce from the preset: same GUID.
     let xml = String::from_utf8(files["modelDescription.xml"].clone()).unwrap();
     let doc = roxmltree::Document::parse(&xml).unwrap();
-    let values = aerobot::load_preset(&read_preset("nevada.toml")).unwrap();
+    let values = aerobot::load_preset(&testkit::preset_text("nevada")).unwrap();
     assert_eq!(doc.root_element().attribute("guid"), Some(aerobot::guid(&values).as_str()));
     let de = doc.descendants().find(|n| n.has_tag_name("DefaultExperiment")).unwrap();
     assert_eq!(de.attribute("stopTime"), Some("7200.0"));
@@ -99,7 +91,7 @@ fn archive_has_the_fmi_layout() {
 
 #[test]
 fn venus_docs_list_the_design_differences() {
-    let c = contents(&read_preset("venus.toml"), linux64(fake_library()), &[]).unwrap();
+    let c = contents(&testkit::preset_text("venus"), linux64(fake_library()), &[]).unwrap();
     assert_eq!(c.model_description.default_experiment.stop_time, 86400.0);
     let html = String::from_utf8(archive_files(&c).unwrap()["documentation/index.html"].clone()).unwrap();
     assert!(html.contains("Venus 12.5 m design"));
@@ -110,10 +102,10 @@ fn venus_docs_list_the_design_differences() {
 
 #[test]
 fn zip_is_reproducible_sorted_and_fixed() {
-    let c = contents(&read_preset("venus.toml"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
+    let c = contents(&testkit::preset_text("venus"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
     let a = zip_bytes(&archive_files(&c).unwrap()).unwrap();
     // Rebuild everything from scratch: same bytes.
-    let c2 = contents(&read_preset("venus.toml"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
+    let c2 = contents(&testkit::preset_text("venus"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
     let b = zip_bytes(&archive_files(&c2).unwrap()).unwrap();
     assert_eq!(a, b, "byte-identical archives");
 
@@ -133,7 +125,7 @@ fn zip_is_reproducible_sorted_and_fixed() {
         assert_eq!(mode.unwrap() & 0o777, expected, "{name}");
     }
     // A different input gives a different archive (the test can fail).
-    let c3 = contents(&read_preset("nevada.toml"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
+    let c3 = contents(&testkit::preset_text("nevada"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
     assert_ne!(zip_bytes(&archive_files(&c3).unwrap()).unwrap(), a);
 }
 
@@ -145,7 +137,7 @@ fn a_library_without_fmi_symbols_is_refused() {
     let s = String::from_utf8_lossy(&lib).replace("fmi2DoStep\0", "").replace("fmi2GetReal\0", "");
     lib = s.into_bytes();
     assert_eq!(missing_symbols(&lib), ["fmi2GetReal", "fmi2DoStep"]);
-    let c = contents(&read_preset("nevada.toml"), linux64(lib), &[]).unwrap();
+    let c = contents(&testkit::preset_text("nevada"), linux64(lib), &[]).unwrap();
     let err = archive_files(&c).unwrap_err();
     assert!(err.contains("fmi2DoStep"), "{err}");
 }
@@ -165,6 +157,12 @@ fn command_line() {
     assert!(a(&["--out", "x.fmu"]).is_err());
 }
 
+/// The command line that packages `preset` into `out` with the library `lib`.
+fn build_args(preset: &Path, out: &Path, lib: &Path) -> Vec<String> {
+    let path = |p: &Path| p.to_str().unwrap().to_string();
+    vec!["--preset".into(), path(preset), "--out".into(), path(out), "--lib".into(), path(lib)]
+}
+
 #[test]
 fn custom_preset_end_to_end() {
     let dir = tmpdir("custom");
@@ -173,17 +171,7 @@ fn custom_preset_end_to_end() {
     let preset = dir.join("partner.toml");
     std::fs::write(&preset, "[preset]\nname = \"Partner <team>\"\n[params]\nm_payload = 30.0\n").unwrap();
     let out = dir.join("out/partner.fmu");
-    let args: Vec<String> = [
-        "--preset",
-        preset.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--lib",
-        lib.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let args = build_args(&preset, &out, &lib);
     run(&args).unwrap();
     let first = std::fs::read(&out).unwrap();
     run(&args).unwrap();
@@ -214,17 +202,7 @@ fn custom_preset_end_to_end() {
     // A bad preset is an error naming the file and the key; nothing is written.
     std::fs::write(&preset, "[params]\nm_paylod = 30.0\n").unwrap();
     let out2 = dir.join("bad.fmu");
-    let args: Vec<String> = [
-        "--preset",
-        preset.to_str().unwrap(),
-        "--out",
-        out2.to_str().unwrap(),
-        "--lib",
-        lib.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let args = build_args(&preset, &out2, &lib);
     let err = run(&args).unwrap_err();
     assert!(err.contains("partner.toml") && err.contains("m_paylod"), "{err}");
     assert!(!out2.exists());
@@ -243,9 +221,9 @@ fn log_categories_match_the_fmi2_layer() {
 
 #[test]
 fn extra_files_go_under_extra_and_leave_the_rest_alone() {
-    let plain = contents(&read_preset("nevada.toml"), linux64(fake_library()), &[]).unwrap();
+    let plain = contents(&testkit::preset_text("nevada"), linux64(fake_library()), &[]).unwrap();
     let mut c = plain.clone();
-    c.extra = fmu_build::reference::extra_files(&root(), "aerobot").unwrap();
+    c.extra = fmu_build::reference::extra_files(&testkit::repo_root(), "aerobot").unwrap();
     let (a, b) = (archive_files(&plain).unwrap(), archive_files(&c).unwrap());
     let added: Vec<&str> = b.keys().filter(|k| !a.contains_key(*k)).map(|k| k.as_str()).collect();
     assert_eq!(
@@ -266,7 +244,7 @@ fn extra_files_go_under_extra_and_leave_the_rest_alone() {
 /// it at initialization: a start_utc that is no date fails the build, naming it.
 #[test]
 fn a_preset_with_a_bad_start_utc_fails_at_build_time_naming_it() {
-    let text = read_preset("nevada.toml");
+    let text = testkit::preset_text("nevada");
     let bad = text
         .lines()
         .map(|l| if l.starts_with("start_utc") { "start_utc = \"yesterday\"" } else { l })
@@ -276,7 +254,7 @@ fn a_preset_with_a_bad_start_utc_fails_at_build_time_naming_it() {
     let out = tmpdir("bad-start-utc").join("bad.fmu");
     let e = fmu_build::cli::package_preset_text(
         &bad,
-        &root().join("presets"),
+        &testkit::repo_root().join("presets"),
         "bad.toml",
         &linux64(fake_library()),
         &out,

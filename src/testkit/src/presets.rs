@@ -1,11 +1,12 @@
 //! The repository's presets, found from this crate's manifest directory.
 
 use std::fmt::Display;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The repository's root directory (this crate lives in `src/testkit`).
 pub fn repo_root() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2);
+    root.expect("src/testkit has a grandparent").to_path_buf()
 }
 
 /// `presets/<name>.toml` of the repository.
