@@ -126,41 +126,34 @@ fn census(base: &Simulation, label: &str, dt: f64, n: usize, inputs: impl Fn(usi
     );
 }
 
-fn diagnostics() {
-    let sim = cruise();
+/// Prints the state a census starts from.
+fn print_state(label: &str, sim: &Simulation) {
     let o = sim.outputs();
     println!(
-        "cruise state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, T_ZP = {:.2} K, internal step h = {:.2} s",
+        "{label} state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, T_ZP = {:.2} K, internal step h = {:.2} s",
         sim.time(),
         o.z,
         o.v_z,
         o.t_zp,
         sim.integrator().h()
     );
+}
+
+fn diagnostics() {
+    let sim = cruise();
+    print_state("cruise", sim);
     for dt in [0.1, 1.0, 10.0] {
         census(sim, "unchanged inputs", dt, (1000.0 / dt.max(1.0)) as usize, |_| Inputs::default());
     }
     census(sim, "an input changes every step", 1.0, 1000, drifting);
     let builtin = cruise_builtin();
-    println!(
-        "built-in environment state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, internal step h = {:.2} s",
-        builtin.time(),
-        builtin.outputs().z,
-        builtin.outputs().v_z,
-        builtin.integrator().h()
-    );
+    print_state("built-in environment", builtin);
     for dt in [1.0, 10.0] {
         census(builtin, "built-in environment", dt, 1000, |_| Inputs::default());
     }
     let venus = venus_cruise();
     let held = *venus.inputs();
-    println!(
-        "Venus state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, internal step h = {:.2} s",
-        venus.time(),
-        venus.outputs().z,
-        venus.outputs().v_z,
-        venus.integrator().h()
-    );
+    print_state("Venus", venus);
     for dt in [1.0, 60.0] {
         census(venus, "Venus, unchanged inputs", dt, 1000, |_| held);
     }

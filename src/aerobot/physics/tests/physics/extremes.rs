@@ -287,7 +287,6 @@ fn a_venus_solar_day_at_60_s_steps_stays_in_the_band_and_conserves_helium() {
     let m0 = sim.outputs().m_zp + sim.outputs().m_sp;
     let days = 116.75;
     let (mut z_lo, mut z_hi, mut drift, mut sun_changes) = (f64::INFINITY, 0.0f64, 0.0f64, 0u32);
-    let wall = std::time::Instant::now();
     fly(&mut sim, days * 86400.0, 60.0, &i, |s, r| {
         let o = s.outputs();
         z_lo = z_lo.min(o.z);
@@ -296,10 +295,8 @@ fn a_venus_solar_day_at_60_s_steps_stays_in_the_band_and_conserves_helium() {
         sun_changes += (r.sunrise || r.sunset) as u32;
     });
     println!(
-        "{days} d in {:.1} s: z {:.0}..{:.0} m, helium drift {drift:.2e}, {sun_changes} sunrises and sunsets",
-        wall.elapsed().as_secs_f64(),
-        z_lo,
-        z_hi
+        "{days} d: z {:.0}..{:.0} m, helium drift {drift:.2e}, {sun_changes} sunrises and sunsets",
+        z_lo, z_hi
     );
     assert!(drift <= 1e-9, "helium drift {drift:e}");
     assert!(z_lo >= 52_000.0 && z_hi <= 62_000.0, "z {z_lo}..{z_hi} m");

@@ -16,6 +16,12 @@ fn run(sim: &mut Simulation, t_end: f64, dt: f64, inputs: &Inputs, mut each: imp
     }
 }
 
+/// `p` launched at t = 0 with the default inputs, which it returns for the steps.
+fn launch(p: &Params) -> (Simulation, Inputs) {
+    let inputs = Inputs::default();
+    (Simulation::new(p, &inputs, 0.0).expect("the aerobot initializes"), inputs)
+}
+
 fn finite(o: &Outputs) -> bool {
     o.reals().iter().all(|(_, v)| v.is_finite())
 }
@@ -23,8 +29,7 @@ fn finite(o: &Outputs) -> bool {
 #[test]
 fn default_flight_climbs_from_the_launch_site() {
     let p = Params::default();
-    let inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).expect("Nevada defaults initialize");
+    let (mut sim, inputs) = launch(&p);
     let o0 = *sim.outputs();
     assert_eq!(o0.z, 1300.0);
     assert!((o0.free_lift - 0.42).abs() < 1e-9, "free lift {}", o0.free_lift);
@@ -57,8 +62,7 @@ fn default_flight_climbs_from_the_launch_site() {
 #[test]
 fn with_more_free_lift_the_zp_fills_and_the_aerobot_floats_on_superpressure() {
     let p = Params { free_lift0: 2.0, ..Params::default() };
-    let inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut sim, inputs) = launch(&p);
     let mut t_full = None;
     let mut z_max: f64 = 0.0;
     run(&mut sim, 7200.0, 1.0, &inputs, |s| {
@@ -89,8 +93,7 @@ fn with_more_free_lift_the_zp_fills_and_the_aerobot_floats_on_superpressure() {
 #[test]
 fn helium_is_conserved_by_pump_and_vent_and_they_follow_eq3_and_eq4() {
     let p = Params::default();
-    let mut inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut sim, mut inputs) = launch(&p);
     let m0 = sim.outputs().m_zp + sim.outputs().m_sp;
     let r = HELIUM.r_specific;
     let area = p.cd_vent * std::f64::consts::FRAC_PI_4 * p.d_vent * p.d_vent;
@@ -156,8 +159,7 @@ fn adiabatic_params() -> Params {
 #[test]
 fn without_heat_transfer_the_zp_gas_follows_its_adiabat() {
     let p = adiabatic_params();
-    let inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut sim, inputs) = launch(&p);
     let (t0, p0, tsp0) = (sim.outputs().t_zp, sim.outputs().p_atm, sim.outputs().t_sp);
     let k = HELIUM.gamma();
     let mut checked = 0;
@@ -186,8 +188,7 @@ fn without_radiation_every_node_relaxes_to_the_air_temperature() {
         external_convection: ExternalConvection::Max,
         ..without_radiation()
     };
-    let inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut sim, inputs) = launch(&p);
     let mut max_dev: f64 = 0.0;
     let dev = |o: &Outputs| {
         [o.t1, o.t2, o.t3, o.t4, o.t_zp, o.t_sp].iter().map(|t| (t - o.t_atm).abs()).fold(0.0, f64::max)
@@ -202,8 +203,7 @@ fn without_radiation_every_node_relaxes_to_the_air_temperature() {
 #[test]
 fn free_lift_release_accelerates_at_f_over_total_plus_virtual_mass() {
     let p = Params::default();
-    let inputs = Inputs::default();
-    let sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (sim, _) = launch(&p);
     let e = sim.evaluation().unwrap();
     let o = sim.outputs();
     let g = EARTH.gravity(p.z0);
@@ -226,8 +226,7 @@ fn steady_ascent_rate_matches_the_drag_balance_on_the_current_top_area() {
         external_convection: ExternalConvection::Max,
         ..without_radiation()
     };
-    let inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut sim, inputs) = launch(&p);
     let mut checked = 0;
     run(&mut sim, 400.0, 1.0, &inputs, |s| {
         let o = s.outputs();
@@ -256,8 +255,7 @@ fn steady_ascent_rate_matches_the_drag_balance_on_the_current_top_area() {
 /// A flight through the ZP-full event (free lift 2 kg).
 fn flight(rtol: f64, dt: f64, t_end: f64) -> Outputs {
     let p = Params { rtol, free_lift0: 2.0, ..Params::default() };
-    let inputs = Inputs::default();
-    let mut sim = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut sim, inputs) = launch(&p);
     run(&mut sim, t_end, dt, &inputs, |_| {});
     *sim.outputs()
 }
@@ -295,8 +293,7 @@ fn the_communication_step_does_not_change_the_result() {
 #[test]
 fn a_clone_continues_bit_identically() {
     let p = Params::default();
-    let inputs = Inputs::default();
-    let mut a = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut a, inputs) = launch(&p);
     run(&mut a, 300.0, 1.0, &inputs, |_| {});
     let mut b = a.clone();
     run(&mut a, 900.0, 1.0, &inputs, |_| {});
@@ -377,8 +374,7 @@ fn a_heavy_balloon_rests_on_the_ground_and_lifts_off_when_vented() {
 #[test]
 fn a_serialized_state_restores_bit_identically() {
     let p = Params::default();
-    let inputs = Inputs::default();
-    let mut a = Simulation::new(&p, &inputs, 0.0).unwrap();
+    let (mut a, inputs) = launch(&p);
     run(&mut a, 450.0, 1.5, &inputs, |_| {});
     let bytes = postcard::to_stdvec(&a).unwrap();
     let mut b: Simulation = postcard::from_bytes(&bytes).unwrap();
@@ -414,10 +410,11 @@ fn a_serialized_state_restores_bit_identically() {
     let mut altered = bytes.clone();
     altered[at] ^= 1;
     let saved: SavedSimulation = postcard::from_bytes(&altered).unwrap();
-    let t0 = std::time::Instant::now();
-    let e = saved.restore(None).map(|_| ()).unwrap_err().to_string();
+    // No table work: the refusal allocates its message only, a table build its grids.
+    let (restored, allocations) = testkit::count_allocations(|| saved.restore(None).map(|_| ()));
+    let e = restored.unwrap_err().to_string();
     assert!(e.contains("seal"), "{e}");
-    assert!(t0.elapsed().as_millis() < 50, "refused in {:?}", t0.elapsed());
+    assert!(allocations < 10, "{allocations} allocations in the refused restore");
 }
 
 #[test]

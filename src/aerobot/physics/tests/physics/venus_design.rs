@@ -149,6 +149,12 @@ impl Design {
         0.5 * (lo + hi)
     }
 
+    /// The helium (ZP, SP) [kg] of the split neutral at `z`.
+    fn neutral_fill(&self, z: f64) -> (f64, f64) {
+        let m_sp = self.split_at(z);
+        (self.m_he() - m_sp, m_sp)
+    }
+
     /// Rise of the equilibrium SP gauge pressure per kelvin of both gases above the air
     /// [Pa/K], `M R_He / V_SP` (docs/venus-sizing.md section 7): the SP gas's own pressure
     /// rise plus the ZP gas's extra lift, which raises the aerobot into lower pressure.
@@ -287,8 +293,7 @@ fn all_vented_ceiling_is_just_above_62_km() {
 fn top_of_range_62_km() {
     let d = design();
     let z = 62.0 * KM;
-    let m_sp = d.split_at(z);
-    let m_zp = d.m_he() - m_sp;
+    let (m_zp, m_sp) = d.neutral_fill(z);
     let fill = d.zp_fill(z, m_zp);
     assert!(fill < 1.0, "ZP over-full at 62 km: fill {fill}");
     assert!(fill > 0.8, "ZP fill {fill} at 62 km: the design wastes envelope volume");
@@ -308,8 +313,7 @@ fn top_of_range_62_km() {
 fn bottom_of_range_52_km() {
     let d = design();
     let z = 52.0 * KM;
-    let m_sp = d.split_at(z);
-    let m_zp = d.m_he() - m_sp;
+    let (m_zp, m_sp) = d.neutral_fill(z);
     assert!(m_zp > 0.1 * d.m_he(), "only {m_zp} kg left in the ZP at 52 km");
     let dp = d.sp_gauge(z, m_sp);
     assert!(dp > 0.0 && dp < d.p.dp_sp_max, "SP gauge {dp} Pa at 52 km, rated {}", d.p.dp_sp_max);
