@@ -222,7 +222,7 @@ const US_T_B: [f64; 7] = [288.15, 216.65, 216.65, 228.65, 270.65, 270.65, 214.65
 /// Base pressures [Pa]: 101325 Pa at sea level, then the exact barometric formula carried
 /// layer by layer (computed once in double precision from the constants above; the
 /// standard tabulates them rounded: 22632.06, 5474.889, 868.0187, 110.9063, 66.93887,
-/// 3.956420 Pa). tests/atmosphere.rs recomputes them.
+/// 3.956420 Pa). tests/physics/atmosphere.rs recomputes them.
 const US_P_B: [f64; 7] = [
     101_325.0,
     22_632.063_973_462_92,

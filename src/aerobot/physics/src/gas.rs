@@ -117,7 +117,7 @@ fn sutherland(x0: f64, t0: f64, s: f64, t: f64) -> f64 {
 ///   `mu = 3.674e-7 T^0.7` Pa s, `k = 2.682e-3 T^0.71` W/(m K) (the pressure factor
 ///   `(1 + 1.123e-3 P[bar])` of the conductivity is below 0.02% at balloon pressures and is
 ///   dropped). They reproduce the tabulated values within 1% from 200 to 500 K
-///   (tests/atmosphere.rs).
+///   (tests/physics/atmosphere.rs).
 pub const HELIUM: Gas = Gas {
     name: "helium",
     r_specific: R_UNIVERSAL * 1.0e3 / 4.002_602,
