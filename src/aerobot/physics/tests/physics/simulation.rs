@@ -144,6 +144,12 @@ fn without_radiation() -> Params {
     Params { alpha_zp: 0.0, eps_zp: 0.0, eps_sp: 0.0, ..Params::default() }
 }
 
+/// [`without_radiation`] with the larger of natural and forced convection outside: the
+/// nodes follow the air.
+fn thermally_neutral() -> Params {
+    Params { external_convection: ExternalConvection::Max, ..without_radiation() }
+}
+
 fn adiabatic_params() -> Params {
     Params {
         convection_scale: 0.0,
@@ -183,11 +189,7 @@ fn without_heat_transfer_the_zp_gas_follows_its_adiabat() {
 
 #[test]
 fn without_radiation_every_node_relaxes_to_the_air_temperature() {
-    let p = Params {
-        gas_ir_emissivity: 0.0,
-        external_convection: ExternalConvection::Max,
-        ..without_radiation()
-    };
+    let p = Params { gas_ir_emissivity: 0.0, ..thermally_neutral() };
     let (mut sim, inputs) = launch(&p);
     let mut max_dev: f64 = 0.0;
     let dev = |o: &Outputs| {
@@ -221,11 +223,7 @@ fn free_lift_release_accelerates_at_f_over_total_plus_virtual_mass() {
 fn steady_ascent_rate_matches_the_drag_balance_on_the_current_top_area() {
     // Thermally neutral (no radiation, strong convection): the free lift stays nearly
     // constant and the ascent is quasi-steady.
-    let p = Params {
-        convection_scale: 20.0,
-        external_convection: ExternalConvection::Max,
-        ..without_radiation()
-    };
+    let p = Params { convection_scale: 20.0, ..thermally_neutral() };
     let (mut sim, inputs) = launch(&p);
     let mut checked = 0;
     run(&mut sim, 400.0, 1.0, &inputs, |s| {

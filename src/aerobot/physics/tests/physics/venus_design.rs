@@ -573,12 +573,17 @@ fn dynamic_half_hour_vent_then_hold_stays_taut() {
     assert!(e.z_last_hour.0 > 60.0 * KM, "venting did not raise the float");
 }
 
+/// The Venus preset's inputs without sunlight.
+fn venus_night() -> Inputs {
+    let (_, i) = preset("venus");
+    Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i }
+}
+
 /// The same pump transient at night (no sunlight, infrared following the air): the gases
 /// run colder than by day, and the SP must still stay taut.
 #[test]
 fn dynamic_night_pump_then_hold_stays_taut() {
-    let (_, i) = preset("venus");
-    let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i };
+    let night = venus_night();
     let e = half_hour_then_hold(Inputs { pump_cmd: 1.0, ..night }, night, environment);
     check_excursion("pump 30 min at night, IR following the air", &e);
 }
@@ -587,8 +592,7 @@ fn dynamic_night_pump_then_hold_stays_taut() {
 /// taut.
 #[test]
 fn dynamic_night_vent_then_hold_stays_taut() {
-    let (_, i) = preset("venus");
-    let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i };
+    let night = venus_night();
     let e = half_hour_then_hold(Inputs { vent_cmd: 1.0, ..night }, night, environment);
     check_excursion("vent 30 min at night, IR following the air", &e);
 }
