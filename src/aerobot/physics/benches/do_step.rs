@@ -16,43 +16,20 @@
 //!
 //! Before the timings the bench prints, without timers: the internal steps, right-hand
 //! side evaluations and heap allocations per communication step (a counting global
-//! allocator wraps the system one; it counts every allocation of the process, so the
-//! count is taken around `do_step` calls only).
+//! allocator wraps the system one; testkit counts the bench thread's allocations, taken
+//! around `do_step` calls only).
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, OnceLock};
 
 use aerobot_physics::simulation::{Simulation, DEFAULT_SHORT_METHOD};
 use aerobot_physics::{EnvironmentModel, Inputs, Params};
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use criterion::measurement::WallTime;
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkGroup, Criterion, Throughput};
 use environment_physics::Environment;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: testkit::CountingAllocator = testkit::CountingAllocator;
 
 /// Seconds of flight before the cruise measurements.
 const CRUISE_AFTER: f64 = 3600.0;
@@ -112,11 +89,7 @@ fn drifting(k: usize) -> Inputs {
 
 /// The Venus preset, read with the model's preset format (`aerobot_physics::preset`).
 fn venus() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v = aerobot_physics::preset::Preset::from_toml(&text)
-        .map(|p| p.values)
-        .unwrap_or_else(|e| panic!("presets/venus.toml: {e}"));
+    let v = testkit::preset("venus", aerobot_physics::preset::Preset::from_toml).values;
     (v.params, v.inputs)
 }
 
@@ -130,9 +103,9 @@ fn census(base: &Simulation, label: &str, dt: f64, n: usize, inputs: impl Fn(usi
     let t0 = sim.time();
     for k in 0..n {
         let u = inputs(k);
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        let report = sim.do_step(t0 + (k + 1) as f64 * dt, &u).expect("cruise step");
-        allocations += ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let (report, n) = testkit::count_allocations(|| sim.do_step(t0 + (k + 1) as f64 * dt, &u));
+        allocations += n;
+        let report = report.expect("cruise step");
         internal.push(report.internal_steps);
     }
     let ode = sim.integrator();
@@ -152,41 +125,34 @@ fn census(base: &Simulation, label: &str, dt: f64, n: usize, inputs: impl Fn(usi
     );
 }
 
-fn diagnostics() {
-    let sim = cruise();
+/// Prints the state a census starts from.
+fn print_state(label: &str, sim: &Simulation) {
     let o = sim.outputs();
     println!(
-        "cruise state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, T_ZP = {:.2} K, internal step h = {:.2} s",
+        "{label} state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, T_ZP = {:.2} K, internal step h = {:.2} s",
         sim.time(),
         o.z,
         o.v_z,
         o.t_zp,
         sim.integrator().h()
     );
+}
+
+fn diagnostics() {
+    let sim = cruise();
+    print_state("cruise", sim);
     for dt in [0.1, 1.0, 10.0] {
         census(sim, "unchanged inputs", dt, (1000.0 / dt.max(1.0)) as usize, |_| Inputs::default());
     }
     census(sim, "an input changes every step", 1.0, 1000, drifting);
     let builtin = cruise_builtin();
-    println!(
-        "built-in environment state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, internal step h = {:.2} s",
-        builtin.time(),
-        builtin.outputs().z,
-        builtin.outputs().v_z,
-        builtin.integrator().h()
-    );
+    print_state("built-in environment", builtin);
     for dt in [1.0, 10.0] {
         census(builtin, "built-in environment", dt, 1000, |_| Inputs::default());
     }
     let venus = venus_cruise();
     let held = *venus.inputs();
-    println!(
-        "Venus state at t = {} s: z = {:.1} m, v_z = {:.4} m/s, internal step h = {:.2} s",
-        venus.time(),
-        venus.outputs().z,
-        venus.outputs().v_z,
-        venus.integrator().h()
-    );
+    print_state("Venus", venus);
     for dt in [1.0, 60.0] {
         census(venus, "Venus, unchanged inputs", dt, 1000, |_| held);
     }
@@ -218,73 +184,63 @@ fn do_step(c: &mut Criterion) {
     });
     single.finish();
 
-    const RUN: usize = 100;
-    let mut run = c.benchmark_group("100 consecutive do_steps from the cruise state");
-    run.throughput(Throughput::Elements(RUN as u64));
+    let held = vec![inputs; RUN];
+    let mut run = consecutive_group(c, "100 consecutive do_steps from the cruise state");
     for dt in [0.1, 1.0, 10.0] {
-        run.bench_function(format!("dt = {dt} s, inputs unchanged"), |b| {
-            b.iter_batched_ref(
-                || base.clone(),
-                |sim| {
-                    for k in 1..=RUN {
-                        black_box(sim.do_step(t0 + k as f64 * dt, &inputs).unwrap());
-                    }
-                },
-                BatchSize::LargeInput,
-            )
-        });
+        consecutive(&mut run, format!("dt = {dt} s, inputs unchanged"), base, dt, &held);
     }
     let schedule: Vec<Inputs> = (0..RUN).map(drifting).collect();
-    run.bench_function("dt = 1 s, an input changes every step", |b| {
+    consecutive(&mut run, "dt = 1 s, an input changes every step".into(), base, 1.0, &schedule);
+    run.finish();
+
+    let builtin = cruise_builtin();
+    let mut g =
+        consecutive_group(c, "100 consecutive do_steps, Nevada with the built-in environment after 1 h");
+    for dt in [1.0, 10.0] {
+        consecutive(&mut g, format!("dt = {dt} s"), builtin, dt, &held);
+    }
+    g.finish();
+
+    let venus = venus_cruise();
+    let held = vec![*venus.inputs(); RUN];
+    let mut g = consecutive_group(c, "100 consecutive do_steps, Venus after 1 h");
+    for dt in [1.0, 60.0] {
+        consecutive(&mut g, format!("dt = {dt} s, inputs unchanged"), venus, dt, &held);
+    }
+    g.finish();
+}
+
+/// Communication steps per iteration of the consecutive-step benches.
+const RUN: usize = 100;
+
+/// A group of `RUN`-step benches, its throughput counted in communication steps.
+fn consecutive_group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut g = c.benchmark_group(name);
+    g.throughput(Throughput::Elements(RUN as u64));
+    g
+}
+
+/// Times consecutive `do_step`s of `dt` from a fresh clone of `base` (not timed), step k
+/// with `schedule[k]`.
+fn consecutive(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    label: String,
+    base: &Simulation,
+    dt: f64,
+    schedule: &[Inputs],
+) {
+    let t0 = base.time();
+    g.bench_function(label, |b| {
         b.iter_batched_ref(
             || base.clone(),
             |sim| {
                 for (k, u) in schedule.iter().enumerate() {
-                    black_box(sim.do_step(t0 + (k + 1) as f64, u).unwrap());
+                    black_box(sim.do_step(t0 + (k + 1) as f64 * dt, u).unwrap());
                 }
             },
             BatchSize::LargeInput,
         )
     });
-    run.finish();
-
-    let builtin = cruise_builtin();
-    let tb = builtin.time();
-    let mut g = c.benchmark_group("100 consecutive do_steps, Nevada with the built-in environment after 1 h");
-    g.throughput(Throughput::Elements(RUN as u64));
-    for dt in [1.0, 10.0] {
-        g.bench_function(format!("dt = {dt} s"), |b| {
-            b.iter_batched_ref(
-                || builtin.clone(),
-                |sim| {
-                    for k in 1..=RUN {
-                        black_box(sim.do_step(tb + k as f64 * dt, &inputs).unwrap());
-                    }
-                },
-                BatchSize::LargeInput,
-            )
-        });
-    }
-    g.finish();
-
-    let venus = venus_cruise();
-    let (tv, held) = (venus.time(), *venus.inputs());
-    let mut g = c.benchmark_group("100 consecutive do_steps, Venus after 1 h");
-    g.throughput(Throughput::Elements(RUN as u64));
-    for dt in [1.0, 60.0] {
-        g.bench_function(format!("dt = {dt} s, inputs unchanged"), |b| {
-            b.iter_batched_ref(
-                || venus.clone(),
-                |sim| {
-                    for k in 1..=RUN {
-                        black_box(sim.do_step(tv + k as f64 * dt, &held).unwrap());
-                    }
-                },
-                BatchSize::LargeInput,
-            )
-        });
-    }
-    g.finish();
 }
 
 /// `E_ir_down` of `held` alternately times 1.001 and its value (the coupled case of
@@ -298,10 +254,8 @@ fn alternating(held: &Inputs, k: usize) -> Inputs {
 /// with the default short steps after an input change and with DOPRI5 steps only (the
 /// stepping without the short step), for Nevada (environment from the inputs) and Venus.
 fn step_to(c: &mut Criterion) {
-    const RUN: usize = 100;
     let cases: [(&str, &'static Simulation); 2] = [("Nevada", cruise()), ("Venus", venus_cruise())];
-    let mut g = c.benchmark_group("step_to, 100 consecutive steps of 1 s in cruise");
-    g.throughput(Throughput::Elements(RUN as u64));
+    let mut g = consecutive_group(c, "step_to, 100 consecutive steps of 1 s in cruise");
     for (preset, base) in cases {
         let (t0, held) = (base.time(), *base.inputs());
         let schedule: Vec<Inputs> = (0..RUN).map(|k| alternating(&held, k)).collect();

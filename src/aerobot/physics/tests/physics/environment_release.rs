@@ -1,28 +1,21 @@
 //! An airborne release in the built-in environment (docs/model.md, "Initialization"): the
 //! aerobot starts moving with the wind, its nodes steady in the air it moves with.
 //!
-//! `cargo test --release -p aerobot-physics --test environment_release -- --nocapture` prints the
+//! `cargo test --release -p aerobot-physics --test physics environment_release -- --nocapture` prints the
 //! numbers.
 
 use std::sync::Arc;
 
 use aerobot_physics::simulation::Simulation;
-use aerobot_physics::{EnvironmentModel, Inputs, Params};
+use aerobot_physics::{EnvironmentModel, Params};
 use environment_physics::Environment;
-
-fn venus() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&std::fs::read_to_string(path).unwrap()).unwrap().values;
-    (v.params, v.inputs)
-}
 
 /// The Venus aerobot released neutral at 55 km at local noon: its node temperatures start
 /// steady, it moves with the zonal wind, and it stays near its release height (released at
 /// rest over the ground it would meet the whole super-rotation on its film).
 #[test]
 fn a_venus_noon_release_starts_steady_and_moving_with_the_wind() {
-    let (p, inputs) = venus();
+    let (p, inputs) = crate::preset("venus");
     let p = Params {
         site: aerobot_physics::Site { local_solar_time0: 12.0, ..p.site.clone() },
         z0: 55_000.0,

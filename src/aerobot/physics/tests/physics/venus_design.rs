@@ -19,16 +19,7 @@ use aerobot_physics::transfer::{orifice_mass_flow, pump_mass_flow};
 use aerobot_physics::{Inputs, Params, Planet};
 use std::f64::consts::PI;
 
-/// The Venus preset, read with the model's preset format (`aerobot_physics::preset`; the
-/// FMU's loader adds the variable table's range checks, tested in `aerobot-variables`).
-fn load_preset() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v = aerobot_physics::preset::Preset::from_toml(&text)
-        .map(|p| p.values)
-        .unwrap_or_else(|e| panic!("presets/venus.toml: {e}"));
-    (v.params, v.inputs)
-}
+use crate::preset;
 
 /// The design quantities derived from the preset.
 struct Design {
@@ -158,6 +149,12 @@ impl Design {
         0.5 * (lo + hi)
     }
 
+    /// The helium (ZP, SP) [kg] of the split neutral at `z`.
+    fn neutral_fill(&self, z: f64) -> (f64, f64) {
+        let m_sp = self.split_at(z);
+        (self.m_he() - m_sp, m_sp)
+    }
+
     /// Rise of the equilibrium SP gauge pressure per kelvin of both gases above the air
     /// [Pa/K], `M R_He / V_SP` (docs/venus-sizing.md section 7): the SP gas's own pressure
     /// rise plus the ZP gas's extra lift, which raises the aerobot into lower pressure.
@@ -204,7 +201,7 @@ impl Design {
 }
 
 fn design() -> Design {
-    Design::new(load_preset().0)
+    Design::new(preset("venus").0)
 }
 
 const KM: f64 = 1000.0;
@@ -296,8 +293,7 @@ fn all_vented_ceiling_is_just_above_62_km() {
 fn top_of_range_62_km() {
     let d = design();
     let z = 62.0 * KM;
-    let m_sp = d.split_at(z);
-    let m_zp = d.m_he() - m_sp;
+    let (m_zp, m_sp) = d.neutral_fill(z);
     let fill = d.zp_fill(z, m_zp);
     assert!(fill < 1.0, "ZP over-full at 62 km: fill {fill}");
     assert!(fill > 0.8, "ZP fill {fill} at 62 km: the design wastes envelope volume");
@@ -317,8 +313,7 @@ fn top_of_range_62_km() {
 fn bottom_of_range_52_km() {
     let d = design();
     let z = 52.0 * KM;
-    let m_sp = d.split_at(z);
-    let m_zp = d.m_he() - m_sp;
+    let (m_zp, m_sp) = d.neutral_fill(z);
     assert!(m_zp > 0.1 * d.m_he(), "only {m_zp} kg left in the ZP at 52 km");
     let dp = d.sp_gauge(z, m_sp);
     assert!(dp > 0.0 && dp < d.p.dp_sp_max, "SP gauge {dp} Pa at 52 km, rated {}", d.p.dp_sp_max);
@@ -375,7 +370,7 @@ fn pump_and_vent_move_the_range_in_hours() {
 /// IR), and no direct sun (diffuse sources only, paper Section V).
 #[test]
 fn default_inputs_are_venus_diffuse() {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let d = Design::new(p);
     // The infrared brackets the blackbody flux of the air at an altitude within 1 km of z0
     // (where the aerobot floats with these inputs), net upwards.
@@ -438,7 +433,7 @@ fn fly(
 /// air), rises a few hundred metres and floats there, the SP well below its rating.
 #[test]
 fn dynamic_deployment_floats_near_55_km() {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let mut sim = Simulation::new(&p, &i, 0.0).expect("Venus preset initializes");
     fly(&mut sim, 2.0 * 3600.0, |_| i, |_| false);
     let o = *sim.outputs();
@@ -450,28 +445,36 @@ fn dynamic_deployment_floats_near_55_km() {
     }
 }
 
+/// The preset from its launch at 55 km with its inputs `commanded` until the SP's helium
+/// mass has `reached` the target, then 2 h with the preset's inputs: the outputs then
+/// and the hours the command took. The helium (ZP + SP) must be conserved against the
+/// launch fill (the equilibrium launch state fills for the free lift at its own gas
+/// temperatures, not the sizing's air temperature).
+fn command_then_hold(commanded: impl Fn(&mut Inputs), reached: impl Fn(f64) -> bool) -> (Outputs, f64) {
+    let (p, i) = preset("venus");
+    let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
+    let m_he0 = sim.outputs().m_zp + sim.outputs().m_sp;
+    let mut command = i;
+    commanded(&mut command);
+    fly(&mut sim, 4.0 * 3600.0, |o| environment(&command, o), |o| reached(o.m_sp));
+    let hours = sim.time() / 3600.0;
+    assert!(reached(sim.outputs().m_sp), "too slow: m_SP {} kg", sim.outputs().m_sp);
+    fly(&mut sim, 2.0 * 3600.0, |o| environment(&i, o), |_| false);
+    let o = *sim.outputs();
+    assert!((o.m_zp + o.m_sp - m_he0).abs() < 1e-9 * m_he0, "helium not conserved");
+    (o, hours)
+}
+
 /// Vent from 55 km until the SP holds the static 62 km split, then close the vent: the
 /// aerobot climbs to about 62 km (by day, with the ZP gas warmer than the air, to the
 /// 62.3 km ceiling) and stays there with the SP taut.
 #[test]
 fn dynamic_vent_climbs_to_62_km() {
-    let (p, i) = load_preset();
-    let d = Design::new(p.clone());
-    let m62 = d.split_at(62.0 * KM);
-    let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
-    // Conservation against the launch fill (the equilibrium launch state fills for the
-    // free lift at its own gas temperatures, not the sizing's air temperature).
-    let m_he0 = sim.outputs().m_zp + sim.outputs().m_sp;
-    let venting = Inputs { vent_cmd: 1.0, ..i };
-    fly(&mut sim, 4.0 * 3600.0, |o| environment(&venting, o), |o| o.m_sp <= m62);
-    let t_vent = sim.time();
-    assert!(sim.outputs().m_sp <= m62, "vent too slow: m_SP {} kg", sim.outputs().m_sp);
-    fly(&mut sim, 2.0 * 3600.0, |o| environment(&i, o), |_| false);
-    let o = *sim.outputs();
-    println!("vented in {:.2} h; 2 h later: {o:?}", t_vent / 3600.0);
+    let m62 = design().split_at(62.0 * KM);
+    let (o, hours) = command_then_hold(|i| i.vent_cmd = 1.0, |m_sp| m_sp <= m62);
+    println!("vented in {hours:.2} h; 2 h later: {o:?}");
     assert!((61_500.0..=62_600.0).contains(&o.z), "z {} m", o.z);
     assert!(o.dp_sp > 0.0 && !o.sp_slack, "SP gauge {} Pa", o.dp_sp);
-    assert!((o.m_zp + o.m_sp - m_he0).abs() < 1e-9 * m_he0, "helium not conserved");
 }
 
 /// Pump from 55 km until the SP holds the static 52 km split, then stop: the aerobot
@@ -479,23 +482,11 @@ fn dynamic_vent_climbs_to_62_km() {
 /// step by `fly`).
 #[test]
 fn dynamic_pump_descends_to_52_km() {
-    let (p, i) = load_preset();
-    let d = Design::new(p.clone());
-    let m52 = d.split_at(52.0 * KM);
-    let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
-    // Conservation against the launch fill (the equilibrium launch state fills for the
-    // free lift at its own gas temperatures, not the sizing's air temperature).
-    let m_he0 = sim.outputs().m_zp + sim.outputs().m_sp;
-    let pumping = Inputs { pump_cmd: 1.0, ..i };
-    fly(&mut sim, 4.0 * 3600.0, |o| environment(&pumping, o), |o| o.m_sp >= m52);
-    let t_pump = sim.time();
-    assert!(sim.outputs().m_sp >= m52, "pump too slow: m_SP {} kg", sim.outputs().m_sp);
-    fly(&mut sim, 2.0 * 3600.0, |o| environment(&i, o), |_| false);
-    let o = *sim.outputs();
-    println!("pumped in {:.2} h; 2 h later: {o:?}", t_pump / 3600.0);
+    let m52 = design().split_at(52.0 * KM);
+    let (o, hours) = command_then_hold(|i| i.pump_cmd = 1.0, |m_sp| m_sp >= m52);
+    println!("pumped in {hours:.2} h; 2 h later: {o:?}");
     assert!((51_000.0..=53_000.0).contains(&o.z), "z {} m", o.z);
-    assert!(o.dp_sp > 0.0 && o.dp_sp < p.dp_sp_max, "SP gauge {} Pa", o.dp_sp);
-    assert!((o.m_zp + o.m_sp - m_he0).abs() < 1e-9 * m_he0, "helium not conserved");
+    assert!(o.dp_sp > 0.0 && o.dp_sp < preset("venus").0.dp_sp_max, "SP gauge {} Pa", o.dp_sp);
 }
 
 /// Extremes of a flight: altitude range, lowest SP gauge pressure, whether the SP ever went
@@ -512,7 +503,7 @@ struct Excursion {
 /// holding, the inputs from `env` (given the commanded inputs and the last outputs): the
 /// e2e scenario of tests/e2e/test_physics.py.
 fn half_hour_then_hold(cmd: Inputs, hold: Inputs, env: impl Fn(&Inputs, &Outputs) -> Inputs) -> Excursion {
-    let (p, i) = load_preset();
+    let (p, i) = preset("venus");
     let mut sim = Simulation::new(&p, &i, 0.0).unwrap();
     let mut e = Excursion {
         z_min: f64::INFINITY,
@@ -576,18 +567,23 @@ fn check_excursion(what: &str, e: &Excursion) {
 /// the ceiling and stays there with the SP taut and the ZP not bursting past it.
 #[test]
 fn dynamic_half_hour_vent_then_hold_stays_taut() {
-    let (_, i) = load_preset();
+    let (_, i) = preset("venus");
     let e = half_hour_then_hold(Inputs { vent_cmd: 1.0, ..i }, i, |u, _| *u);
     check_excursion("vent 30 min, constant inputs", &e);
     assert!(e.z_last_hour.0 > 60.0 * KM, "venting did not raise the float");
+}
+
+/// The Venus preset's inputs without sunlight.
+fn venus_night() -> Inputs {
+    let (_, i) = preset("venus");
+    Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i }
 }
 
 /// The same pump transient at night (no sunlight, infrared following the air): the gases
 /// run colder than by day, and the SP must still stay taut.
 #[test]
 fn dynamic_night_pump_then_hold_stays_taut() {
-    let (_, i) = load_preset();
-    let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i };
+    let night = venus_night();
     let e = half_hour_then_hold(Inputs { pump_cmd: 1.0, ..night }, night, environment);
     check_excursion("pump 30 min at night, IR following the air", &e);
 }
@@ -596,8 +592,7 @@ fn dynamic_night_pump_then_hold_stays_taut() {
 /// taut.
 #[test]
 fn dynamic_night_vent_then_hold_stays_taut() {
-    let (_, i) = load_preset();
-    let night = Inputs { e_solar_direct: 0.0, e_solar_up: 0.0, ..i };
+    let night = venus_night();
     let e = half_hour_then_hold(Inputs { vent_cmd: 1.0, ..night }, night, environment);
     check_excursion("vent 30 min at night, IR following the air", &e);
 }

@@ -4,7 +4,7 @@
 //! position and the time and held over the step (the coupling an FMU master with a
 //! one-step delay makes).
 //!
-//! Run with `cargo test --release -p aerobot-physics --test environment_flight -- --nocapture` to
+//! Run with `cargo test --release -p aerobot-physics --test physics environment_flight -- --nocapture` to
 //! see the numbers docs/environment.md quotes.
 
 use std::sync::Arc;
@@ -174,17 +174,9 @@ fn nodes_at_the_air_temperature_fly_through_the_slack_sp_on_the_pad() {
     assert!(air.z_max > 2000.0, "ceiling {:.0} m", air.z_max);
 }
 
-/// The Venus preset, read with the model's preset format.
-fn venus_preset() -> (Params, Inputs) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../presets/venus.toml");
-    let text = std::fs::read_to_string(path).expect("presets/venus.toml");
-    let v = aerobot_physics::preset::Preset::from_toml(&text).expect("Venus preset parses").values;
-    (v.params, v.inputs)
-}
-
 #[test]
 fn venus_ten_days_from_local_sunset() {
-    let (p, mut inputs) = venus_preset();
+    let (p, mut inputs) = crate::preset("venus");
     let env = Environment::new(&EnvParams { lon0: p.site.lon0, ..EnvParams::venus() }).unwrap();
     inputs.set_connected(&env.sample(0.0, p.z0, p.lat0, p.site.lon0).unwrap());
     let mut sim = Simulation::new(&p, &inputs, 0.0).expect("Venus preset initializes");

@@ -3,30 +3,14 @@
 //! terminal event, helium exhausted on one side, and a flight through sunset and
 //! sunrise, each with the preset's built-in environment as the FMU runs it.
 
-use std::sync::Arc;
-
 use aerobot_physics::simulation::{Simulation, StepError, StepReport};
-use aerobot_physics::{EnvironmentSource, Inputs, Outputs, Params};
-use environment_physics::Environment;
+use aerobot_physics::{Inputs, Outputs, Params};
 
-fn preset(name: &str) -> (Params, Inputs) {
-    let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let v =
-        aerobot_physics::preset::Preset::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}")).values;
-    (v.params, v.inputs)
-}
+use crate::preset;
 
-/// The simulation the FMU builds for `p`: with its built-in environment, if it has one.
+/// The simulation the FMU builds for `p`, which must initialize.
 fn simulation(p: &Params, i: &Inputs) -> Simulation {
-    let env = match p.environment {
-        EnvironmentSource::Builtin => {
-            Some(Arc::new(Environment::new(&p.site).expect("the preset's environment"))
-                as Arc<dyn aerobot_physics::environment::EnvironmentModel>)
-        }
-        EnvironmentSource::Inputs => None,
-    };
-    Simulation::with_environment(p, i, 0.0, env).expect("the preset initializes")
+    crate::simulation(p, i).expect("the preset initializes")
 }
 
 fn finite(o: &Outputs) -> bool {
@@ -303,7 +287,6 @@ fn a_venus_solar_day_at_60_s_steps_stays_in_the_band_and_conserves_helium() {
     let m0 = sim.outputs().m_zp + sim.outputs().m_sp;
     let days = 116.75;
     let (mut z_lo, mut z_hi, mut drift, mut sun_changes) = (f64::INFINITY, 0.0f64, 0.0f64, 0u32);
-    let wall = std::time::Instant::now();
     fly(&mut sim, days * 86400.0, 60.0, &i, |s, r| {
         let o = s.outputs();
         z_lo = z_lo.min(o.z);
@@ -312,10 +295,8 @@ fn a_venus_solar_day_at_60_s_steps_stays_in_the_band_and_conserves_helium() {
         sun_changes += (r.sunrise || r.sunset) as u32;
     });
     println!(
-        "{days} d in {:.1} s: z {:.0}..{:.0} m, helium drift {drift:.2e}, {sun_changes} sunrises and sunsets",
-        wall.elapsed().as_secs_f64(),
-        z_lo,
-        z_hi
+        "{days} d: z {:.0}..{:.0} m, helium drift {drift:.2e}, {sun_changes} sunrises and sunsets",
+        z_lo, z_hi
     );
     assert!(drift <= 1e-9, "helium drift {drift:e}");
     assert!(z_lo >= 52_000.0 && z_hi <= 62_000.0, "z {z_lo}..{z_hi} m");
