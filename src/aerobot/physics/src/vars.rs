@@ -74,18 +74,16 @@ pub enum ShapeRegime {
 }
 
 impl ShapeRegime {
-    /// The regime of a shape model's output.
+    /// The regime of a shape model's output: the shape model's, without the kind of
+    /// stand-in.
     pub fn of(s: &crate::shape::ShapeOutput) -> Self {
-        if s.full {
-            Self::Full
-        } else if s.below_bvp || s.bridged {
-            Self::StandIn
-        } else if s.transition {
-            Self::Transition
-        } else if s.necked {
-            Self::Necked
-        } else {
-            Self::Slack
+        use crate::shape::Regime;
+        match s.regime {
+            Regime::Full => Self::Full,
+            Regime::Slack => Self::Slack,
+            Regime::Transition => Self::Transition,
+            Regime::Necked => Self::Necked,
+            Regime::StandIn(_) => Self::StandIn,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! one shape table; a run outside it gets a table for its own range.
 
 use aerobot_physics::design_range::{shape_range, DesignRange};
-use aerobot_physics::shape::{LoadGroups, ShapeLoad, ShapeModel};
+use aerobot_physics::shape::{LoadGroups, Regime, ShapeLoad, ShapeModel};
 use aerobot_physics::simulation::{shape_table_for, Simulation};
 use aerobot_physics::{Inputs, Params};
 
@@ -142,7 +142,7 @@ fn the_transition_band_has_a_slack_shape_at_every_fill_and_a_necked_one_at_its_b
             let v_floor = m.v_min(&l0).unwrap();
             let [_, v_nt] = m.necked_range(&l0).unwrap().unwrap();
             let at = |v: f64| m.eval(&ShapeLoad { v_total: v, ..l0 }).unwrap();
-            if !at(0.5 * (v_floor + v_nt)).transition {
+            if at(0.5 * (v_floor + v_nt)).regime != Regime::Transition {
                 continue;
             }
             n += 1;
@@ -150,7 +150,7 @@ fn the_transition_band_has_a_slack_shape_at_every_fill_and_a_necked_one_at_its_b
             for k in 1..10 {
                 let v = v_nt + (v_floor - v_nt) * k as f64 / 10.0;
                 let o = at(v);
-                assert!(o.transition && !o.below_bvp && !o.necked, "{name} {l0:?} V {v}");
+                assert_eq!(o.regime, Regime::Transition, "{name} {l0:?} V {v}");
                 let s = bvp.solve_volume(lg, v).unwrap_or_else(|e| panic!("{name} {l0:?} V {v}: {e}"));
                 worst_a = worst_a.max((o.a_top - s.output.a_top).abs());
                 for j in 0..4 {

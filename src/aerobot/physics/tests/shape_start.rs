@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use aerobot_physics::shape::ShapeLoad;
+use aerobot_physics::shape::{Regime, ShapeLoad};
 use aerobot_physics::simulation::Simulation;
 use aerobot_physics::{EnvironmentSource, Inputs, Params};
 use environment_physics::{Environment, Params as EnvParams};
@@ -182,7 +182,8 @@ fn nevada_design_range_flights_through_the_night_stay_on_the_papers_shapes() {
                             .unwrap_or_else(|e| panic!("{}: {e}", what(sim.time())));
                         let o = sim.outputs();
                         let (load, s) = shape_now(&sim);
-                        assert!(!(s.necked || s.bridged || s.below_bvp), "{}: {s:?}", what(sim.time()));
+                        let physical = [Regime::Full, Regime::Slack, Regime::Transition];
+                        assert!(physical.contains(&s.regime), "{}: {s:?}", what(sim.time()));
                         let above = (o.v_total - sim.shape().v_min(&load).unwrap()) / sim.shape().v_max();
                         closest = closest.min(above);
                     }
@@ -229,7 +230,7 @@ fn venus_design_range_necked_states_have_their_own_families() {
                 };
                 lowest = lowest.min(load.v_total / shape.v_max());
                 let out = shape.eval(&load).unwrap_or_else(|e| panic!("{km} km, {load:?}: {e}"));
-                if !out.necked {
+                if !out.regime.is_necked() {
                     continue;
                 }
                 necked += 1;
@@ -239,7 +240,7 @@ fn venus_design_range_necked_states_have_their_own_families() {
                 worst_below = worst_below.max(below);
                 // inside the family's range: its own columns' shapes, unflagged
                 assert!(
-                    below > 0.0 || !out.below_bvp,
+                    below > 0.0 || out.regime == Regime::Necked,
                     "{km} km, payload x{payload}, fittings x{fittings}, {load:?}: a borrowed family"
                 );
                 // below it the lowest shape is held (flagged): the light loads' lowest necked
@@ -257,7 +258,7 @@ fn venus_design_range_necked_states_have_their_own_families() {
 
 /// Flights across the Venus design band meet only the model's physical regimes: the paper's
 /// slack shapes, the necked regime and the transition between them, never a flagged stand-in
-/// (`below_bvp`, `bridged`; docs/model-shape.md "Transition"). Neutral starts at 52 and 53 km
+/// (`Regime::StandIn`; docs/model-shape.md "Transition"). Neutral starts at 52 and 53 km
 /// (necked) vent without stop up to the ceiling; starts at 58 and 62 km pump down to 52 km
 /// and stop there. Payload and fittings at their design-range ends, 60 s steps, 12 h each.
 #[test]
@@ -281,11 +282,11 @@ fn venus_design_band_vents_and_pumps_meet_no_flagged_shape() {
                 let o = sim.outputs();
                 let (_, s) = shape_now(&sim);
                 let what = format!("{km} km, x{payload}/x{fittings}, t {} s, z {:.0} m", sim.time(), o.z);
-                assert!(!s.below_bvp && !s.bridged, "{what}: {s:?}");
+                assert!(!matches!(s.regime, Regime::StandIn(_)), "{what}: {s:?}");
                 assert!(o.z > 51_500.0, "{what}: below the band");
                 steps += 1;
-                necked += s.necked as usize;
-                transition += s.transition as usize;
+                necked += s.regime.is_necked() as usize;
+                transition += (s.regime == Regime::Transition) as usize;
             }
         }
     }

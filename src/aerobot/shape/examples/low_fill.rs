@@ -18,13 +18,19 @@ fn main() {
         v_floor / m.v_max()
     );
     println!("necked range {:?} m3", m.necked_range(&l).unwrap());
-    println!("  V [m3]  below necked  A_top  A_side  r_max  height  l_zp   nodes [m2]");
+    println!("  V [m3]  regime                A_top  A_side  r_max  height  l_zp   nodes [m2]");
     for k in 0..=12 {
         let v = d.v_sp() + (m.v_max() - d.v_sp()) * (12 - k) as f64 / 12.0;
         let o = m.eval(&ShapeLoad { v_total: v, ..l }).unwrap();
         println!(
-            "{v:8.3}  {:5} {:6}  {:5.2}  {:6.2}  {:5.3}  {:6.3}  {:5.3}  {:.2?}",
-            o.below_bvp, o.necked, o.a_top, o.a_side, o.r_max, o.height, o.l_zp, o.node_area
+            "{v:8.3}  {:20}  {:5.2}  {:6.2}  {:5.3}  {:6.3}  {:5.3}  {:.2?}",
+            format!("{:?}", o.regime),
+            o.a_top,
+            o.a_side,
+            o.r_max,
+            o.height,
+            o.l_zp,
+            o.node_area
         );
     }
     let [v_nb, v_nt] = m.necked_range(&l).unwrap().expect("a necked section");

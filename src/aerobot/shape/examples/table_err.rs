@@ -191,7 +191,7 @@ fn run_wide((d, rd, mn, ratio): (ShapeDesign, [f64; 2], [f64; 2], [f64; 2])) {
         let vmin = m.v_min(&load).unwrap();
         load.v_total = vmin + (m.v_max() - vmin) * f;
         let a = m.eval(&load).unwrap();
-        if a.bridged {
+        if a.regime == Regime::StandIn(StandIn::Gap) {
             bridged += 1;
         }
         let b = match m.solve_direct(&load) {

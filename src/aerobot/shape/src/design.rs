@@ -203,36 +203,56 @@ pub struct ShapeOutput {
     pub l_sp: f64,
     /// External convective length: the widest diameter 2 r_max [m].
     pub l_outer: f64,
-    /// True when the envelope is fully inflated (no free section).
-    pub full: bool,
-    /// True where the output below the table's floor is not a solution of a physical
-    /// model for this load (docs/model-shape.md "Necked regime"): the bridge in V_total from
-    /// the floor shape to the necked family's top where it is not the `transition`, the
-    /// necked family's lowest shape held
-    /// below its range, or a necked column borrowed from a neighbouring load (then `necked`
-    /// is set too); without a necked section the former blend of the floor shape and a
-    /// collapsed limit.
-    #[serde(default)]
-    pub below_bvp: bool,
-    /// True inside a branch gap near full inflation (docs/model-shape.md "Branch gap"): for
-    /// heavy loads at low density no zero-hoop-stress shape of Eqs. 6-8 exists between the
-    /// cone branch's end V_c and the upper-sphere branch's start V_s < V_c (the free film
-    /// would exceed its fabricated circumference); the table bridges the two exact end
-    /// shapes linearly in V_total there.
-    #[serde(default)]
-    pub bridged: bool,
-    /// True in the necked low-fill regime (docs/model-shape.md "Necked regime"): the SP
-    /// wrapped in the ZP film, the film above it collapsed into a column, the ZP gas in a
-    /// bubble at the top. A solution of Eq. 6 with the wrapped SP's load (not of the paper's
+    /// Which model the outputs come from.
+    pub regime: Regime,
+}
+
+/// Which model a shape's outputs come from (docs/model-shape.md): one state per output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Regime {
+    /// The envelope is fully inflated: the fabricated geometry, no free section.
+    Full,
+    /// The paper's slack shape (Eqs. 6-8: one free, zero-hoop-stress section).
+    Slack,
+    /// Between the paper's slack shapes and the necked regime (docs/model-shape.md
+    /// "Transition"): the band (0.01-0.05 V_max) between the table's floor and the necked
+    /// family's top where a slack shape exists at every fill and both at its bottom; the
+    /// table blends the floor's slack shape into the necked top shape, linearly in V_total
+    /// (the envelope's snap from one to the other, spread over the band so the outputs stay
+    /// continuous).
+    Transition,
+    /// The necked low-fill regime (docs/model-shape.md "Necked regime"): the SP wrapped in
+    /// the ZP film, the film above it collapsed into a column, the ZP gas in a bubble at the
+    /// top. A solution of Eq. 6 with the wrapped SP's load (not of the paper's
     /// single-free-section BVP); node 2 (SP film exposed to ZP gas) is empty.
-    #[serde(default)]
-    pub necked: bool,
-    /// True in the transition between the paper's slack shapes and the necked regime
-    /// (docs/model-shape.md "Transition"): the band (0.01-0.05 V_max) between the table's
-    /// floor and the necked family's top where a slack shape exists at every fill and both
-    /// at its bottom; the table blends the floor's slack shape into the necked top shape,
-    /// linearly in V_total (the envelope's snap from one to the other, spread over the band
-    /// so the outputs stay continuous).
-    #[serde(default)]
-    pub transition: bool,
+    Necked,
+    /// No solution of a physical model for this load and fill exists: an interpolation
+    /// between the nearest shapes stands in.
+    StandIn(StandIn),
+}
+
+/// What stands in where no shape of the model exists ([`Regime::StandIn`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StandIn {
+    /// Inside a branch gap near full inflation (docs/model-shape.md "Branch gap"): for heavy
+    /// loads at low density no zero-hoop-stress shape of Eqs. 6-8 exists between the cone
+    /// branch's end V_c and the upper-sphere branch's start V_s < V_c (the free film would
+    /// exceed its fabricated circumference); the table bridges the two exact end shapes
+    /// linearly in V_total there.
+    Gap,
+    /// Below the table's floor (docs/model-shape.md "Necked regime"): the bridge in V_total
+    /// from the floor shape to the necked family's top where it is not the transition, or,
+    /// in a table without a necked section, the blend of the floor shape into a collapsed
+    /// limit.
+    Bridge,
+    /// A necked shape of another load or fill: the necked family's lowest shape held below
+    /// its range, or a necked column borrowed from a neighbouring load.
+    Necked,
+}
+
+impl Regime {
+    /// True for a necked shape (the SP wrapped, node 2 empty), a stand-in's included.
+    pub fn is_necked(self) -> bool {
+        matches!(self, Regime::Necked | Regime::StandIn(StandIn::Necked))
+    }
 }

@@ -10,8 +10,8 @@ pub enum ShapeError {
     InvalidInput { name: &'static str, value: f64, reason: &'static str },
     /// The requested total volume is below the smallest fill the BVP has a shape for (the
     /// direct solver, `Bvp::solve_volume`). `ShapeModel::eval` does not return it: below the
-    /// table's floor it continues with the necked regime (`ShapeOutput::necked`) and its
-    /// flagged bridge (`ShapeOutput::below_bvp`), clamped below the necked family's range.
+    /// table's floor it continues with the necked regime (`Regime::Necked`) and its
+    /// bridge (`StandIn::Bridge`), clamped below the necked family's range.
     BelowMinimumFill { v_total: f64, v_min: f64 },
     /// A load group at run time lies outside the range the table was built for.
     OutOfTableRange { name: &'static str, value: f64, min: f64, max: f64 },
@@ -21,7 +21,7 @@ pub enum ShapeError {
     /// The direct solver (`Bvp::solve_volume`) was asked for a volume in the branch gap near
     /// full inflation (V_s, V_c) where Eqs. 6-8 have no zero-hoop-stress shape for this load
     /// (the free film would exceed its fabricated circumference). `ShapeModel::eval` does not
-    /// return it: it bridges the gap (`ShapeOutput::bridged`).
+    /// return it: it bridges the gap (`StandIn::Gap`).
     BranchGap { v_total: f64, v_s: f64, v_c: f64 },
     /// A serialized shape table was rejected (format, key hash, checksum or range).
     BadTable { reason: String },

@@ -13,7 +13,7 @@
 //!   [`ShapeRange`]; [`ShapeModel::eval`] (no allocation, C1 in its inputs above the table's floor,
 //!   continuous across it, exact at full inflation) returns a [`ShapeOutput`] for a [`ShapeLoad`], below the BVP's lowest fill the
 //!   necked regime ([`necked`]: the SP wrapped in the ZP film, a collapsed column, the gas
-//!   bubble on top; flagged `necked`) and a flagged (`below_bvp`) bridge to it;
+//!   bubble on top; [`Regime::Necked`]) and a bridge to it ([`StandIn::Bridge`]);
 //!   [`ShapeModel::solve_direct`] is the slow exact solve of the same state.
 //!
 //! ```no_run
@@ -40,7 +40,7 @@ pub mod necked;
 pub mod store;
 pub mod table;
 pub use bvp::{f_buoy, Bvp, PathResult, ShapeSolution, ShapeUnknowns, END_RESIDUAL_TOL};
-pub use design::{LoadGroups, ShapeDesign, ShapeLoad, ShapeOutput, NODES};
+pub use design::{LoadGroups, Regime, ShapeDesign, ShapeLoad, ShapeOutput, StandIn, NODES};
 pub use error::ShapeError;
 pub use inflated::{InflatedGeometry, MeridianPoint};
 pub use necked::{NeckSolution, NeckUnknowns};

@@ -18,8 +18,8 @@
 //! Ft = mu - V_SP + lambda A_fab(s_b), with A_fab the fabricated film area below s_b (the
 //! gathered film keeps its material), and at the axis qn = 2 pi cos(theta_b) / Ft.
 
-use crate::bvp::{curvature, land_on_max, newton, rk4, state_at, theta, Bvp, Jacobian, Y};
-use crate::design::{LoadGroups, ShapeOutput, NODES};
+use crate::bvp::{curvature, land_on_max, newton, rk4, state_at, theta, Base, Bvp, FreeSection, Jacobian, Y};
+use crate::design::{LoadGroups, Regime, ShapeOutput, NODES};
 use crate::error::ShapeError;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -35,6 +35,20 @@ pub struct NeckUnknowns {
     pub s_b: f64,
     /// Material arc length of the taut apex's edge [m].
     pub s_l: f64,
+}
+
+impl NeckUnknowns {
+    /// self + w (b - self), value by value: between the two for w in [0, 1]; w < 0
+    /// extrapolates past self away from b (the march's next guess).
+    fn toward(&self, b: &Self, w: f64) -> Self {
+        let l = |x: f64, y: f64| x + w * (y - x);
+        Self {
+            theta_b: l(self.theta_b, b.theta_b),
+            z_p: l(self.z_p, b.z_p),
+            s_b: l(self.s_b, b.s_b),
+            s_l: l(self.s_l, b.s_l),
+        }
+    }
 }
 
 /// A converged necked shape with its diagnostics.
@@ -142,61 +156,48 @@ impl Bvp {
 
     /// Solves the end conditions for (theta_b, z_p) at fixed (s_b, s_l).
     pub fn neck_at(&self, g: LoadGroups, guess: NeckUnknowns) -> Result<NeckSolution, ShapeError> {
-        self.neck_at_warm(g, guess, &mut None)
-    }
-
-    /// [`Bvp::neck_at`] starting from the Jacobian of the previous solve of a march (updated).
-    fn neck_at_warm(
-        &self,
-        g: LoadGroups,
-        guess: NeckUnknowns,
-        jac: &mut Option<Jacobian>,
-    ) -> Result<NeckSolution, ShapeError> {
-        let l = self.geom.r_top();
-        let (s_b, s_l) = (guess.s_b, guess.s_l);
-        let u = newton::<2>(
-            [guess.theta_b, guess.z_p / l],
-            |u| {
-                let f =
-                    self.neck_residual(g, NeckUnknowns { theta_b: u[0], z_p: u[1] * l, s_b, s_l }, None)?;
-                Ok([f[0], f[1]])
-            },
-            "necked shape (theta_b, z_p) at fixed s_b, s_l",
-            jac,
-        )?;
-        self.neck_finish(g, NeckUnknowns { theta_b: u[0], z_p: u[1] * l, s_b, s_l })
+        self.neck_newton::<2>(g, guess, &mut None)
     }
 
     /// Solves the necked shape with the bubble's bottom at material coordinate `guess.s_b`
     /// (column length s_b - pi R_SP): Newton on (theta_b, z_p, s_l) for the kink, the gap
     /// and the zero-hoop-stress edge condition. The volume is its result.
     pub fn neck_at_column(&self, g: LoadGroups, guess: NeckUnknowns) -> Result<NeckSolution, ShapeError> {
-        self.neck_at_column_warm(g, guess, &mut None)
+        self.neck_newton::<3>(g, guess, &mut None)
     }
 
-    /// [`Bvp::neck_at_column`] starting from the Jacobian of the previous solve (updated).
-    fn neck_at_column_warm(
+    /// Newton on the first N of (theta_b, z_p, s_l) (scaled by R_ZP_top) for the first N
+    /// residuals at fixed s_b (N = 2: at fixed s_l too, [`Bvp::neck_at`]; N = 3:
+    /// [`Bvp::neck_at_column`]), starting from the Jacobian `jac` of the previous solve of
+    /// a march (updated).
+    fn neck_newton<const N: usize>(
         &self,
         g: LoadGroups,
         guess: NeckUnknowns,
         jac: &mut Option<Jacobian>,
     ) -> Result<NeckSolution, ShapeError> {
         let l = self.geom.r_top();
-        let s_b = guess.s_b;
-        let u = newton::<3>(
-            [guess.theta_b, guess.z_p / l, guess.s_l / l],
-            |u| {
-                let f = self.neck_residual(
-                    g,
-                    NeckUnknowns { theta_b: u[0], z_p: u[1] * l, s_b, s_l: u[2] * l },
-                    None,
-                )?;
-                Ok([f[0], f[1], f[2]])
-            },
+        let scaled = [guess.theta_b, guess.z_p / l, guess.s_l / l];
+        let unknowns = |u: &[f64; N]| NeckUnknowns {
+            theta_b: u[0],
+            z_p: u[1] * l,
+            s_b: guess.s_b,
+            s_l: u.get(2).map_or(guess.s_l, |s| s * l),
+        };
+        let what = [
+            "necked shape (theta_b, z_p) at fixed s_b, s_l",
             "necked shape (theta_b, z_p, s_l) at fixed s_b",
+        ];
+        let u = newton::<N>(
+            std::array::from_fn(|k| scaled[k]),
+            |u| {
+                let f = self.neck_residual(g, unknowns(u), None)?;
+                Ok(std::array::from_fn(|k| f[k]))
+            },
+            what[N - 2],
             jac,
         )?;
-        self.neck_finish(g, NeckUnknowns { theta_b: u[0], z_p: u[1] * l, s_b, s_l: u[2] * l })
+        self.neck_finish(g, unknowns(&u))
     }
 
     /// Film masses of the necked nodes: node 1 the whole SP film and the ZP material of the
@@ -223,40 +224,22 @@ impl Bvp {
         let p = gm.point(x.s_l);
         let volume = self.neck_volume(&x, &shot);
         let c = (x.s_b - self.s_wrap()).max(0.0);
-        // widest radius of the bubble: its free section or the apex's equator
-        let s_eq = gm.s_widest();
-        let (r_film, s_split, a3) = if x.s_l < s_eq && gm.r_top() >= shot.r_max {
-            (gm.r_top(), s_eq, shot.end[5] + gm.area_below(s_eq) - gm.area_below(x.s_l))
-        } else {
-            (shot.r_max, shot.s_max, shot.a_at_max)
-        };
-        let r_max = r_film.max(r);
-        let a_bubble = shot.end[5] + gm.area() - gm.area_below(x.s_l);
-        let a_sp = d.a_sp();
-        // film masses: node 1 holds the whole SP film and the ZP material of the wrap and
-        // the column (bottom apex to s_b); nodes 3, 4 the bubble's material either side of
-        // the widest radius (inextensible meridians)
-        let out = ShapeOutput {
-            a_top: PI * r_max * r_max,
-            // the wrapped SP's disc plus the bubble's silhouette (the column has no width)
-            a_side: PI * r * r + shot.end[6] + gm.a_side() - gm.silhouette_below(x.s_l),
-            node_area: [a_sp, 0.0, a3, a_bubble - a3],
-            node_film_mass: self.necked_film_masses(x.s_b, s_split),
-            beta: PI,
+        let free = FreeSection {
+            end: &shot.end,
             z_p: x.z_p,
             s_l: x.s_l,
-            s_widest: s_split,
-            r_max,
-            height: shot.end[3] + gm.height() - p.z,
-            l_zp: ((volume - d.v_sp()).max(0.0) * 6.0 / PI).cbrt(),
-            l_sp: 2.0 * r,
-            l_outer: 2.0 * r_max,
-            full: false,
-            below_bvp: false,
-            bridged: false,
-            necked: true,
-            transition: false,
+            widest: (shot.r_max, shot.s_max, shot.a_at_max),
+            volume,
         };
+        let base = Base {
+            beta: PI,
+            // the wrapped SP's disc (the column has no width)
+            a_side: PI * r * r,
+            r_max: r,
+            node_area: [d.a_sp(), 0.0],
+            regime: Regime::Necked,
+        };
+        let out = self.joined_output(free, base, |s_split| self.necked_film_masses(x.s_b, s_split));
         Ok(NeckSolution {
             output: out,
             unknowns: x,
@@ -312,17 +295,11 @@ impl Bvp {
             let s_l = b.s_l - step;
             let guess = if n >= 2 {
                 let a = up[n - 2].unknowns;
-                let w = (s_l - b.s_l) / (b.s_l - a.s_l);
-                NeckUnknowns {
-                    theta_b: b.theta_b + w * (b.theta_b - a.theta_b),
-                    z_p: b.z_p + w * (b.z_p - a.z_p),
-                    s_l,
-                    ..b
-                }
+                NeckUnknowns { s_b: b.s_b, s_l, ..b.toward(&a, -(s_l - b.s_l) / (b.s_l - a.s_l)) }
             } else {
                 NeckUnknowns { s_l, ..b }
             };
-            match self.neck_at_warm(g, guess, &mut jac) {
+            match self.neck_newton::<2>(g, guess, &mut jac) {
                 Ok(s) if self.neck_physical(&s) && s.volume > up[n - 1].volume && s_l > sw => {
                     up.push(s);
                     step = grown(step, &mut failed, ds);
@@ -341,17 +318,11 @@ impl Bvp {
             let s_b = b.s_b + step;
             let guess = if n >= 2 {
                 let a = down[n - 2].unknowns;
-                let w = (s_b - b.s_b) / (b.s_b - a.s_b);
-                NeckUnknowns {
-                    theta_b: b.theta_b + w * (b.theta_b - a.theta_b),
-                    z_p: b.z_p + w * (b.z_p - a.z_p),
-                    s_b,
-                    s_l: b.s_l + w * (b.s_l - a.s_l),
-                }
+                NeckUnknowns { s_b, ..b.toward(&a, -(s_b - b.s_b) / (b.s_b - a.s_b)) }
             } else {
                 NeckUnknowns { s_b, ..b }
             };
-            match self.neck_at_column_warm(g, guess, &mut jac) {
+            match self.neck_newton::<3>(g, guess, &mut jac) {
                 Ok(s) if self.neck_physical(&s) && s.volume < down[n - 1].volume => {
                     down.push(s);
                     step = grown(step, &mut failed, ds);
@@ -394,17 +365,11 @@ impl Bvp {
             let s_l = if up { b.s_l + step } else { b.s_l - step };
             let guess = if n >= 2 {
                 let a = scan[n - 2].unknowns;
-                let w = (s_l - b.s_l) / (b.s_l - a.s_l);
-                NeckUnknowns {
-                    theta_b: b.theta_b + w * (b.theta_b - a.theta_b),
-                    z_p: b.z_p + w * (b.z_p - a.z_p),
-                    s_b: sw,
-                    s_l,
-                }
+                NeckUnknowns { s_b: sw, s_l, ..b.toward(&a, -(s_l - b.s_l) / (b.s_l - a.s_l)) }
             } else {
                 NeckUnknowns { s_l, ..b }
             };
-            match self.neck_at_warm(g, guess, &mut jac) {
+            match self.neck_newton::<2>(g, guess, &mut jac) {
                 Ok(sol) if self.neck_physical(&sol) && s_l < l && s_l > sw => scan.push(sol),
                 _ => step *= 0.5,
             }
@@ -419,14 +384,8 @@ impl Bvp {
         let mut side = 0;
         for _ in 0..60 {
             let w = flo / (flo - fhi);
-            let (a, b) = (lo.unknowns, hi.unknowns);
-            let guess = NeckUnknowns {
-                theta_b: a.theta_b + w * (b.theta_b - a.theta_b),
-                z_p: a.z_p + w * (b.z_p - a.z_p),
-                s_b: sw,
-                s_l: a.s_l + w * (b.s_l - a.s_l),
-            };
-            let sol = self.neck_at_warm(g, guess, &mut jac).ok()?;
+            let guess = NeckUnknowns { s_b: sw, ..lo.unknowns.toward(&hi.unknowns, w) };
+            let sol = self.neck_newton::<2>(g, guess, &mut jac).ok()?;
             fold = sol;
             if sol.curvature_err.abs() < 1e-10 / self.geom.r_top()
                 || (hi.unknowns.s_l - lo.unknowns.s_l).abs() < 1e-12 * l

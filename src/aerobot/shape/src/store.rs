@@ -18,8 +18,9 @@ use std::sync::{Arc, Mutex};
 /// another version is rejected (rebuilt), never reinterpreted. 2: the necked section; 3: the
 /// shooting carries the unit tangent instead of theta; 4: the paths on 32 RK4 steps (3 and 4:
 /// the same layout, other values); 5: each necked column keeps its slack family's fold (the
-/// transition); 6: the necked families on 32 RK4 steps (other values).
-pub const TABLE_FORMAT_VERSION: u32 = 6;
+/// transition); 6: the necked families on 32 RK4 steps (other values); 7: a shape's regime
+/// as one enumeration instead of five flags.
+pub const TABLE_FORMAT_VERSION: u32 = 7;
 
 /// Leading bytes of a serialized table.
 const MAGIC: &[u8; 8] = b"AEROSHP\0";

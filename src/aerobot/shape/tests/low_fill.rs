@@ -75,22 +75,24 @@ fn check_model(d: &ShapeDesign, m: &ShapeModel, loads: &[ShapeLoad]) {
         assert!(v_sp < v_bot && v_bot < v_top && v_top < v_floor, "{v_sp} {v_bot} {v_top} {v_floor}");
         let at = |v: f64| m.eval(&ShapeLoad { v_total: v, ..l0 }).unwrap();
         let floor = at(v_floor);
-        assert!(!floor.below_bvp && !floor.necked, "the floor itself is the table's");
-        // the flags switch at the floor and at the necked top
+        assert_eq!(floor.regime, Regime::Slack, "the floor itself is the table's");
+        // the regime switches at the floor and at the necked top
         // (the transition where the paper's family folds below the necked top, else the
-        // flagged bridge)
-        let next_below = at(v_floor * (1.0 - f64::EPSILON));
-        assert!(next_below.below_bvp != next_below.transition && !next_below.necked && !next_below.full);
-        assert!(!at(v_floor * (1.0 + f64::EPSILON)).below_bvp);
-        let below_top = at(v_top * (1.0 - 1e-12));
-        assert!(below_top.necked && !below_top.below_bvp);
+        // bridge that stands in)
+        let next_below = at(v_floor * (1.0 - f64::EPSILON)).regime;
+        assert!(
+            matches!(next_below, Regime::Transition | Regime::StandIn(StandIn::Bridge)),
+            "{next_below:?}"
+        );
+        assert_eq!(at(v_floor * (1.0 + f64::EPSILON)).regime, Regime::Slack);
+        assert_eq!(at(v_top * (1.0 - 1e-12)).regime, Regime::Necked);
         continuous_at(&at, v_floor, "the floor");
         continuous_at(&at, v_top, "the necked top");
         continuous_at(&at, 0.5 * (v_top + v_bot), "inside the necked regime");
-        // below the lowest necked volume its shape is held (and flagged)
+        // below the lowest necked volume its shape is held (a stand-in)
         let lowest = at(v_bot);
         let held = at(0.5 * (v_sp + v_bot));
-        assert!(held.necked && held.below_bvp && !lowest.below_bvp);
+        assert!(held.regime == Regime::StandIn(StandIn::Necked) && lowest.regime == Regime::Necked);
         assert_eq!(held.node_area, lowest.node_area);
         assert_eq!(held.a_top, lowest.a_top);
         assert_eq!(at(0.5 * v_sp), held, "clamped below V_SP (a slack SP can take the total volume there)");
@@ -100,15 +102,18 @@ fn check_model(d: &ShapeDesign, m: &ShapeModel, loads: &[ShapeLoad]) {
         for i in 1..=n {
             let v = v_floor - (v_floor - 0.9 * v_bot) * i as f64 / n as f64;
             let o = at(v);
-            assert!(o.below_bvp || o.necked || o.transition, "V {v}");
-            assert!(!(o.transition && (o.below_bvp || o.necked)), "V {v}");
+            let below_floor = matches!(
+                o.regime,
+                Regime::Transition | Regime::Necked | Regime::StandIn(StandIn::Bridge | StandIn::Necked)
+            );
+            assert!(below_floor, "V {v}: {:?}", o.regime);
             assert!(o.a_top >= a_sp_disc * (1.0 - 1e-12) && o.r_max >= r * (1.0 - 1e-12));
             assert!(o.l_zp > 0.0 && o.height >= 2.0 * r - 1e-9 && o.a_side > a_sp_disc);
             assert!(o.node_area.iter().all(|&a| a >= 0.0), "{:?}", o.node_area);
             assert!((o.node_area[0] + o.node_area[1] - d.a_sp()).abs() < 1e-9 * d.a_sp());
             let mass: f64 = o.node_film_mass.iter().sum();
             assert!((mass - want_mass).abs() < 1e-9 * want_mass, "film mass {mass} vs {want_mass}");
-            if o.necked {
+            if o.regime.is_necked() {
                 assert_eq!(o.node_area[1], 0.0);
                 assert_eq!(o.beta, PI);
             }
@@ -126,7 +131,7 @@ fn check_accuracy(d: &ShapeDesign, m: &ShapeModel, loads: &[ShapeLoad], tol_a_to
         let direct = bvp.necked_path(g, v_top, v_bot).expect("a direct necked family");
         for s in direct.iter().filter(|s| s.volume > v_bot && s.volume < v_top) {
             let o = m.eval(&ShapeLoad { v_total: s.volume, ..l0 }).unwrap();
-            assert!(o.necked);
+            assert!(o.regime.is_necked());
             worst = worst.max((o.a_top - s.output.a_top).abs());
         }
     }
@@ -142,8 +147,9 @@ fn check_load_continuity(m: &ShapeModel, l0: ShapeLoad, rho_atm: [f64; 2], ratio
     for i in 0..n {
         let ra = rho_atm[0] + (rho_atm[1] - rho_atm[0]) * (i as f64 + 0.5) / n as f64;
         let o = at(ra);
-        seen_below |= o.below_bvp;
-        seen_above |= !o.below_bvp;
+        let stand_in_below = matches!(o.regime, Regime::StandIn(StandIn::Bridge | StandIn::Necked));
+        seen_below |= stand_in_below;
+        seen_above |= !stand_in_below;
         let (p0, big, small) = (fields(&o), fields(&at(ra + 1e-4)), fields(&at(ra + 1e-7)));
         for k in 0..p0.len() {
             let (d1, d2) = ((big[k] - p0[k]).abs(), (small[k] - p0[k]).abs());
@@ -194,12 +200,12 @@ fn venus_columns_without_a_necked_family_borrow_and_flag() {
     assert!(m.bvp().necked_fold(g).is_none());
     let [v_bot, v_top] = m.necked_range(&corner).unwrap().unwrap();
     let o = m.eval(&ShapeLoad { v_total: 0.5 * (v_bot + v_top), ..corner }).unwrap();
-    assert!(o.necked && o.below_bvp, "{o:?}");
+    assert_eq!(o.regime, Regime::StandIn(StandIn::Necked), "{o:?}");
     // a load on a column with its own family is not flagged
     let rho_atm = 1.2 / (1.0 - 0.09);
     let m_sp_gas = 300.0 - d.m_net(0.0, 0.09 * rho_atm);
     let own = ShapeLoad { v_total: 1.0, rho_atm, rho_zp_gas: 0.09 * rho_atm, m_sp_gas, g: 8.87 };
     let [v_bot, v_top] = m.necked_range(&own).unwrap().unwrap();
     let o = m.eval(&ShapeLoad { v_total: 0.5 * (v_bot + v_top), ..own }).unwrap();
-    assert!(o.necked && !o.below_bvp, "{o:?}");
+    assert_eq!(o.regime, Regime::Necked, "{o:?}");
 }

@@ -29,7 +29,7 @@ fn full_inflation_is_the_inflated_geometry() {
     let m = ShapeModel::with_grid(&d, &nevada_range(&d), [2, 2, 9]).unwrap();
     assert!((m.v_max() - 72.61).abs() < 0.005);
     let o = m.eval(&load(m.v_max(), 1.0, 1.0)).unwrap();
-    assert!(o.full);
+    assert_eq!(o.regime, Regime::Full);
     assert!((o.a_top - PI * 2.5 * 2.5).abs() < 1e-12 && (o.a_top - 19.63).abs() < 0.005);
     assert!((o.a_side - 22.85).abs() < 0.005, "A_side {}", o.a_side);
     // contact ends at the inflated geometry's own tangent point
@@ -39,7 +39,7 @@ fn full_inflation_is_the_inflated_geometry() {
     assert!((total - (m.geometry().area() + 4.0 * PI * 1.25 * 1.25 - o.node_area[0])).abs() < 1e-9);
     // the table is continuous into full inflation
     let just_below = m.eval(&load(m.v_max() - 1e-9, 1.0, 1.0)).unwrap();
-    assert!(!just_below.full);
+    assert_ne!(just_below.regime, Regime::Full);
     assert!((just_below.a_side - o.a_side).abs() < 1e-3 && (just_below.a_top - o.a_top).abs() < 1e-6);
 }
 
@@ -149,7 +149,7 @@ fn bad_input_is_an_error() {
     assert!(m.eval(&ShapeLoad { rho_zp_gas: 1.2, ..ok }).is_err());
     // below the BVP's floor: the necked regime, not an error
     let low = m.eval(&ShapeLoad { v_total: 20.0, ..ok }).unwrap();
-    assert!(low.necked && !low.below_bvp && !low.full);
+    assert_eq!(low.regime, Regime::Necked);
     // the direct solver still refuses a fill below the fold, naming the volume
     let e = m.solve_direct(&ShapeLoad { v_total: 20.0, ..ok }).unwrap_err();
     assert!(matches!(e, ShapeError::BelowMinimumFill { .. }) && e.to_string().contains("20"), "{e}");
@@ -193,7 +193,9 @@ fn thermal_fields_are_evals_to_the_bit() {
                 );
                 if v >= v_lo && v < m.v_max() {
                     interpolated += 1;
-                    assert!(t.z_p.is_nan() && t.s_l.is_nan() && t.height.is_nan() && !t.bridged);
+                    assert!(
+                        t.z_p.is_nan() && t.s_l.is_nan() && t.height.is_nan() && t.regime == Regime::Slack
+                    );
                 } else {
                     assert_eq!(a, t, "outside the interpolant every field is computed");
                 }

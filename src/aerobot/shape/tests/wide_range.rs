@@ -55,13 +55,13 @@ fn low_density_heavy_nevada_range_builds_with_a_bridged_gap() {
     assert!(matches!(m.bvp().solve_volume(g, v_mid), Err(ShapeError::BranchGap { .. })));
     load.v_total = v_mid;
     let o = m.eval(&load).unwrap();
-    assert!(o.bridged && !o.full && !o.below_bvp);
+    assert_eq!(o.regime, Regime::StandIn(StandIn::Gap));
     assert!(o.a_side.is_finite() && o.node_area.iter().all(|a| a.is_finite() && *a > 0.0));
     // outside it: exact solves, not flagged, and the table agrees with them
     for v in [vc + 0.3 * (m.v_max() - vc), vs - 2.0 * (vc - vs)] {
         load.v_total = v;
         let o = m.eval(&load).unwrap();
-        assert!(!o.bridged, "V = {v}");
+        assert_ne!(o.regime, Regime::StandIn(StandIn::Gap), "V = {v}");
         let b = m.solve_direct(&load).unwrap().output;
         assert!(
             (o.a_side - b.a_side).abs() < 0.02 && (o.a_top - b.a_top).abs() < 0.02,

@@ -1,9 +1,9 @@
 //! The solution types and the outputs of a shape: the fully inflated shape, the film masses
 //! per node and the assembly of a converged iterate.
 
-use super::equations::{curvature, theta};
+use super::equations::{curvature, theta, Y};
 use super::Bvp;
-use crate::design::{LoadGroups, ShapeOutput, NODES};
+use crate::design::{LoadGroups, Regime, ShapeOutput, NODES};
 use crate::error::ShapeError;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -37,6 +37,34 @@ pub struct ShapeSolution {
     pub end_curvature: f64,
 }
 
+/// A free section shot to s_l, where it joins the taut apex on the fabricated meridian: what
+/// the outputs of the slack and the necked families share ([`Bvp::joined_output`]).
+pub(crate) struct FreeSection<'a> {
+    /// The shot's state at s_l.
+    pub(crate) end: &'a Y,
+    pub(crate) z_p: f64,
+    pub(crate) s_l: f64,
+    /// The shot's widest radius, its arc length and the free film's area below it.
+    pub(crate) widest: (f64, f64, f64),
+    /// Enclosed volume V_ZP,gas + V_SP [m3].
+    pub(crate) volume: f64,
+}
+
+/// What lies below the free section, where the two families differ: beta, the silhouette
+/// and widest radius below the free section, nodes 1 and 2, and the regime.
+pub(crate) struct Base {
+    pub(crate) beta: f64,
+    pub(crate) a_side: f64,
+    pub(crate) r_max: f64,
+    pub(crate) node_area: [f64; 2],
+    pub(crate) regime: Regime,
+}
+
+/// Convective length of the ZP gas: the diameter of the sphere of its volume [m].
+pub(crate) fn l_zp(v_zp_gas: f64) -> f64 {
+    (v_zp_gas.max(0.0) * 6.0 / PI).cbrt()
+}
+
 impl Bvp {
     /// The fully inflated shape (no free section).
     pub fn full_solution(&self) -> ShapeSolution {
@@ -59,14 +87,10 @@ impl Bvp {
             s_widest: s_eq,
             r_max: gm.r_top(),
             height: gm.height(),
-            l_zp: ((self.v_max - d.v_sp()) * 6.0 / PI).cbrt(),
+            l_zp: l_zp(self.v_max - d.v_sp()),
             l_sp: 2.0 * r,
             l_outer: 2.0 * gm.r_top(),
-            full: true,
-            below_bvp: false,
-            bridged: false,
-            necked: false,
-            transition: false,
+            regime: Regime::Full,
         };
         ShapeSolution {
             output: out,
@@ -95,11 +119,47 @@ impl Bvp {
         ]
     }
 
+    /// The outputs of a shape whose free section `f` joins the taut apex at its end above
+    /// `base`; `film_masses` gives the node film masses for the node 3/4 border.
+    pub(crate) fn joined_output(
+        &self,
+        f: FreeSection,
+        base: Base,
+        film_masses: impl FnOnce(f64) -> [f64; NODES],
+    ) -> ShapeOutput {
+        let gm = &self.geom;
+        let (end, s_l) = (f.end, f.s_l);
+        // widest radius of the film out of contact: free section or the apex's equator
+        let s_eq = gm.s_widest();
+        let (r_film, s_split, a3) = if s_l < s_eq && gm.r_top() >= f.widest.0 {
+            (gm.r_top(), s_eq, end[5] + gm.area_below(s_eq) - gm.area_below(s_l))
+        } else {
+            f.widest
+        };
+        let r_max = r_film.max(base.r_max);
+        let a_free_apex = end[5] + gm.area() - gm.area_below(s_l);
+        ShapeOutput {
+            a_top: PI * r_max * r_max,
+            a_side: base.a_side + end[6] + gm.a_side() - gm.silhouette_below(s_l),
+            node_area: [base.node_area[0], base.node_area[1], a3, a_free_apex - a3],
+            node_film_mass: film_masses(s_split),
+            beta: base.beta,
+            z_p: f.z_p,
+            s_l,
+            s_widest: s_split,
+            r_max,
+            height: end[3] + gm.height() - gm.point(s_l).z,
+            l_zp: l_zp(f.volume - self.design.v_sp()),
+            l_sp: 2.0 * self.design.r_sp,
+            l_outer: 2.0 * r_max,
+            regime: base.regime,
+        }
+    }
+
     /// Assembles the outputs of a converged iterate.
     pub(super) fn finish(&self, g: LoadGroups, x: ShapeUnknowns) -> Result<ShapeSolution, ShapeError> {
         let shot = self.shoot(g, x, true)?;
         let tr = shot.track.expect("tracked shot");
-        let gm = &self.geom;
         let d = &self.design;
         let r = d.r_sp;
         if x.s_l < shot.s0 - 1e-12 * self.scale() {
@@ -108,41 +168,25 @@ impl Bvp {
                 detail: format!("free section has negative length: s0 = {}, s_l = {}", shot.s0, x.s_l),
             });
         }
-        let p = gm.point(x.s_l);
+        let p = self.geom.point(x.s_l);
         let volume = self.volume_of(x, &shot);
-        let seg = r * r * (x.beta - x.beta.sin() * x.beta.cos());
-        let a_side = seg + shot.end[6] + gm.a_side() - gm.silhouette_below(x.s_l);
-        // widest radius of the film out of contact: free section or the apex's equator
-        let s_eq = gm.s_widest();
-        let (r_film, s_split, a3) = if x.s_l < s_eq && gm.r_top() >= tr.r_max {
-            (gm.r_top(), s_eq, shot.end[5] + gm.area_below(s_eq) - gm.area_below(x.s_l))
-        } else {
-            (tr.r_max, tr.s_max, tr.a_at_max)
-        };
-        let r_base = if x.beta >= FRAC_PI_2 { r } else { r * x.beta.sin() };
-        let r_max = r_film.max(r_base);
-        let a_free_apex = shot.end[5] + gm.area() - gm.area_below(x.s_l);
         let a1 = 2.0 * PI * r * r * (1.0 - x.beta.cos());
-        let out = ShapeOutput {
-            a_top: PI * r_max * r_max,
-            a_side,
-            node_area: [a1, d.a_sp() - a1, a3, a_free_apex - a3],
-            node_film_mass: self.film_masses(x.beta, a1, s_split),
-            beta: x.beta,
+        let free = FreeSection {
+            end: &shot.end,
             z_p: x.z_p,
             s_l: x.s_l,
-            s_widest: s_split,
-            r_max,
-            height: shot.end[3] + gm.height() - p.z,
-            l_zp: ((volume - d.v_sp()).max(0.0) * 6.0 / PI).cbrt(),
-            l_sp: 2.0 * r,
-            l_outer: 2.0 * r_max,
-            full: false,
-            below_bvp: false,
-            bridged: false,
-            necked: false,
-            transition: false,
+            widest: (tr.r_max, tr.s_max, tr.a_at_max),
+            volume,
         };
+        let base = Base {
+            beta: x.beta,
+            // the SP's segment below the contact's edge
+            a_side: r * r * (x.beta - x.beta.sin() * x.beta.cos()),
+            r_max: if x.beta >= FRAC_PI_2 { r } else { r * x.beta.sin() },
+            node_area: [a1, d.a_sp() - a1],
+            regime: Regime::Slack,
+        };
+        let out = self.joined_output(free, base, |s_split| self.film_masses(x.beta, a1, s_split));
         Ok(ShapeSolution {
             output: out,
             unknowns: x,

@@ -187,7 +187,7 @@ impl ShapeModel {
         let mut v_ref_col = Vec::with_capacity(ncol);
         // a column without a necked family (light loads at high density, where the bubble's
         // opening angle at the axis falls to zero before the zero-column fold) borrows the
-        // nearest column's, flagged; without any family the former blend remains
+        // nearest column's (a stand-in); without any family the former blend remains
         let own: Vec<usize> = (0..ncol).filter(|&c| cols[c].low.is_some()).collect();
         let low: Vec<LowColumn> = if own.is_empty() {
             Vec::new()

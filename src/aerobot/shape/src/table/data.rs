@@ -66,7 +66,7 @@ pub(crate) struct LowColumn {
     pub(super) v: Vec<f64>,
     pub(super) data: Vec<[f64; NV]>,
     /// True when this load has no necked family and the column holds the nearest column's
-    /// (a stand-in; states it contributes to are flagged `below_bvp`).
+    /// (a stand-in: the states it contributes to are `StandIn::Necked`).
     #[serde(default)]
     pub(super) borrowed: bool,
     /// The fold volume of this load's slack family (the paper's BVP), when its path ended

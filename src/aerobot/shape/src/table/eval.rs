@@ -4,7 +4,8 @@
 
 use super::axes::{fill_coord, LoadPoint};
 use super::{ShapeModel, I_A3, I_A4, I_ASIDE, I_BETA, I_H, I_RMAX, I_SL, I_SW, I_ZP, NV};
-use crate::design::{LoadGroups, ShapeLoad, ShapeOutput};
+use crate::bvp::l_zp;
+use crate::design::{LoadGroups, Regime, ShapeLoad, ShapeOutput, StandIn};
 use crate::error::ShapeError;
 use std::f64::consts::PI;
 
@@ -18,8 +19,8 @@ pub enum ShapeFields {
     All,
     /// What the heat balance and the drag read: the node areas and film masses, A_top,
     /// A_side, r_max, beta, s_widest and the convective lengths. Above the table's floor the
-    /// interpolant skips z_p, s_l and the height (NaN) and the branch-gap test (`bridged`
-    /// false): a third fewer interpolated values.
+    /// interpolant skips z_p, s_l and the height (NaN) and the branch-gap test (the regime
+    /// is `Slack` there): a third fewer interpolated values.
     Thermal,
 }
 
@@ -100,8 +101,8 @@ impl ShapeModel {
     }
 
     /// [`ShapeModel::eval`] of the outputs `fields` asks for: with [`ShapeFields::Thermal`]
-    /// the fields it names are those of `eval` to the bit, the others NaN (and `bridged`
-    /// false) above the table's floor; below it every field is computed.
+    /// the fields it names are those of `eval` to the bit, the others NaN (and the regime
+    /// `Slack`, not the gap's stand-in) above the table's floor; below it every field is computed.
     pub fn eval_fields(&self, load: &ShapeLoad, fields: ShapeFields) -> Result<ShapeOutput, ShapeError> {
         let (rho_diff, m_net) = self.load_coords(load)?;
         let v_max = self.v_max();
@@ -113,7 +114,7 @@ impl ShapeModel {
         if load.v_total < v_lo {
             // tau = 1 is exactly fill_coord(v_lo): the floor shape equals the table's value
             // at v_lo, so the extension starts continuously.
-            let floor = self.unpack(&self.interp_at(&lp, 1.0), v_lo);
+            let floor = self.unpack(&self.interp_at(&lp, 1.0), v_lo, false);
             if self.t.low.is_empty() {
                 return Ok(self.below_floor(&floor, load.v_total, v_lo));
             }
@@ -122,8 +123,10 @@ impl ShapeModel {
         let tau = fill_coord(load.v_total, v_lo, v_ref, v_max);
         Ok(match fields {
             ShapeFields::All => {
-                let mut out = self.unpack(&self.interp_at(&lp, tau), load.v_total);
-                out.bridged = self.in_gap(&lp, load.v_total);
+                let mut out = self.unpack(&self.interp_at(&lp, tau), load.v_total, false);
+                if self.in_gap(&lp, load.v_total) {
+                    out.regime = Regime::StandIn(StandIn::Gap);
+                }
                 out
             }
             ShapeFields::Thermal => {
@@ -132,7 +135,7 @@ impl ShapeModel {
                 for (k, &i) in THERMAL_FIELDS.iter().enumerate() {
                     packed[i] = v[k];
                 }
-                self.unpack(&packed, load.v_total)
+                self.unpack(&packed, load.v_total, false)
             }
         })
     }
@@ -185,30 +188,37 @@ impl ShapeModel {
         acc
     }
 
-    fn unpack(&self, v: &[f64; NV], v_total: f64) -> ShapeOutput {
-        let d = &self.t.bvp.design;
+    /// Outputs at V_total of packed values: a slack shape's ([`pack`]), or with `necked` a
+    /// necked one's ([`pack_necked`]: s_b in the place of beta, the SP wrapped).
+    ///
+    /// [`pack`]: super::data::pack
+    /// [`pack_necked`]: super::data::pack_necked
+    pub(super) fn unpack(&self, v: &[f64; NV], v_total: f64, necked: bool) -> ShapeOutput {
+        let bvp = &self.t.bvp;
+        let d = &bvp.design;
         let r = d.r_sp;
-        let beta = v[I_BETA];
-        let a1 = 2.0 * PI * r * r * (1.0 - beta.cos());
+        let (beta, node_12, node_film_mass, regime) = if necked {
+            (PI, [d.a_sp(), 0.0], bvp.necked_film_masses(v[I_BETA], v[I_SW]), Regime::Necked)
+        } else {
+            let beta = v[I_BETA];
+            let a1 = 2.0 * PI * r * r * (1.0 - beta.cos());
+            (beta, [a1, d.a_sp() - a1], bvp.film_masses(beta, a1, v[I_SW]), Regime::Slack)
+        };
         ShapeOutput {
             a_top: PI * v[I_RMAX] * v[I_RMAX],
             a_side: v[I_ASIDE],
-            node_area: [a1, d.a_sp() - a1, v[I_A3], v[I_A4]],
-            node_film_mass: self.t.bvp.film_masses(beta, a1, v[I_SW]),
+            node_area: [node_12[0], node_12[1], v[I_A3], v[I_A4]],
+            node_film_mass,
             beta,
             z_p: v[I_ZP],
             s_l: v[I_SL],
             s_widest: v[I_SW],
             r_max: v[I_RMAX],
             height: v[I_H],
-            l_zp: ((v_total - d.v_sp()).max(0.0) * 6.0 / PI).cbrt(),
+            l_zp: l_zp(v_total - d.v_sp()),
             l_sp: 2.0 * r,
             l_outer: 2.0 * v[I_RMAX],
-            full: false,
-            below_bvp: false,
-            bridged: false,
-            necked: false,
-            transition: false,
+            regime,
         }
     }
 }

@@ -3,8 +3,8 @@
 //! collapsed limit of a table without any necked family (docs/model-shape.md "Necked
 //! regime", "Transition").
 
-use super::{ShapeModel, I_A3, I_A4, I_ASIDE, I_BETA, I_H, I_RMAX, I_SL, I_SW, I_ZP, NV};
-use crate::design::{ShapeLoad, ShapeOutput};
+use super::{ShapeModel, NV};
+use crate::design::{Regime, ShapeLoad, ShapeOutput, StandIn};
 use crate::error::ShapeError;
 use std::f64::consts::PI;
 
@@ -61,8 +61,7 @@ impl ShapeModel {
             height: lerp(floor.height, 2.0 * r),
             l_zp: lerp(floor.l_zp, L_ZP_COLLAPSED * floor.l_zp),
             l_outer: 2.0 * r_max,
-            full: false,
-            below_bvp: true,
+            regime: Regime::StandIn(StandIn::Bridge),
             ..*floor
         }
     }
@@ -70,11 +69,11 @@ impl ShapeModel {
     /// Below the floor with a necked section: the necked family (interpolated linearly over
     /// the load columns at the same fraction u of each column's necked volume range, so that its
     /// top is one shape) below its top v_nt, and between v_nt and the floor a linear bridge
-    /// in V_total from the floor shape to the necked top shape: the `transition` between
-    /// the two where both exist across the band, else flagged `below_bvp` (neither the
+    /// in V_total from the floor shape to the necked top shape: the `Transition` between
+    /// the two where both exist across the band, else a `StandIn::Bridge` (neither the
     /// paper's BVP nor the necked regime has a shape there for this load,
     /// docs/model-shape.md "Necked regime", "Transition"). Below the necked family's lowest volume its last
-    /// shape is held (flagged `below_bvp` too). Continuous in V_total and in the load.
+    /// shape is held (a `StandIn::Necked`, as is a borrowed column's shape). Continuous in V_total and in the load.
     pub(super) fn low_fill(
         &self,
         floor: &ShapeOutput,
@@ -85,20 +84,24 @@ impl ShapeModel {
     ) -> ShapeOutput {
         let [bot, top] = self.necked_bounds(rho_diff, m_net, v_lo);
         if v_total >= top {
-            let necked_top = self.unpack_necked(&self.necked_at(rho_diff, m_net, 0.0), top);
+            let necked_top = self.unpack(&self.necked_at(rho_diff, m_net, 0.0), top, true);
             let f = if v_lo > top { (v_lo - v_total) / (v_lo - top) } else { 1.0 };
             let mut o = mix(floor, &necked_top, f.clamp(0.0, 1.0));
-            let snap = self.transition_at(rho_diff, m_net, top, v_lo);
-            o.transition = snap;
-            o.below_bvp = !snap;
+            o.regime = if self.transition_at(rho_diff, m_net, top, v_lo) {
+                Regime::Transition
+            } else {
+                Regime::StandIn(StandIn::Bridge)
+            };
             return o;
         }
         let u = if top > bot { (top - v_total) / (top - bot) } else { 1.0 };
-        let mut o = self.unpack_necked(&self.necked_at(rho_diff, m_net, u.min(1.0)), v_total.max(bot));
+        let mut o = self.unpack(&self.necked_at(rho_diff, m_net, u.min(1.0)), v_total.max(bot), true);
         let mut borrowed = false;
         // (a weight of round-off size at a column node does not count)
         self.low_columns(rho_diff, m_net, |c, w| borrowed |= w > 1e-9 && self.t.low[c].borrowed);
-        o.below_bvp = u > 1.0 || borrowed;
+        if u > 1.0 || borrowed {
+            o.regime = Regime::StandIn(StandIn::Necked);
+        }
         o
     }
 
@@ -155,34 +158,6 @@ impl ShapeModel {
         });
         acc
     }
-
-    /// Outputs of packed necked values ([`pack_necked`]) at V_total.
-    ///
-    /// [`pack_necked`]: super::data::pack_necked
-    fn unpack_necked(&self, v: &[f64; NV], v_total: f64) -> ShapeOutput {
-        let d = &self.t.bvp.design;
-        let r = d.r_sp;
-        ShapeOutput {
-            a_top: PI * v[I_RMAX] * v[I_RMAX],
-            a_side: v[I_ASIDE],
-            node_area: [d.a_sp(), 0.0, v[I_A3], v[I_A4]],
-            node_film_mass: self.t.bvp.necked_film_masses(v[I_BETA], v[I_SW]),
-            beta: PI,
-            z_p: v[I_ZP],
-            s_l: v[I_SL],
-            s_widest: v[I_SW],
-            r_max: v[I_RMAX],
-            height: v[I_H],
-            l_zp: ((v_total - d.v_sp()).max(0.0) * 6.0 / PI).cbrt(),
-            l_sp: 2.0 * r,
-            l_outer: 2.0 * v[I_RMAX],
-            full: false,
-            below_bvp: false,
-            bridged: false,
-            necked: true,
-            transition: false,
-        }
-    }
 }
 
 /// ZP gas convective length of the collapsed limit (V_total = V_SP) as a fraction of its
@@ -192,7 +167,7 @@ const L_ZP_COLLAPSED: f64 = 0.1;
 /// Widest band [V_max] between a column's necked top and its floor that counts as the
 /// transition between the two families (a floor raised far above its fold by the floors'
 /// Lipschitz envelope leaves a wide band whose bridge stands in for slack shapes the table
-/// does not hold: flagged `below_bvp` instead).
+/// does not hold: a `StandIn::Bridge` instead).
 const TRANSITION_WIDTH: f64 = 0.05;
 /// How far [V_max] the interpolated fold must lie below the necked top for the band to be
 /// the transition: three times the largest error of the interpolated fold against the
@@ -206,7 +181,7 @@ pub(super) fn is_transition(v_fold: f64, v_nt: f64, v_lo: f64, v_max: f64) -> bo
     v_fold <= v_nt - TRANSITION_FOLD_MARGIN * v_max && v_lo - v_nt <= TRANSITION_WIDTH * v_max
 }
 
-/// (1 - f) a + f b for every real-valued output (flags: none set).
+/// (1 - f) a + f b for every real-valued output (the regime for the caller to set).
 fn mix(a: &ShapeOutput, b: &ShapeOutput, f: f64) -> ShapeOutput {
     let l = |x: f64, y: f64| x + f * (y - x);
     let mut node_area = [0.0; crate::design::NODES];
@@ -230,10 +205,6 @@ fn mix(a: &ShapeOutput, b: &ShapeOutput, f: f64) -> ShapeOutput {
         l_zp: l(a.l_zp, b.l_zp),
         l_sp: l(a.l_sp, b.l_sp),
         l_outer: 2.0 * r_max,
-        full: false,
-        below_bvp: false,
-        bridged: false,
-        necked: false,
-        transition: false,
+        regime: Regime::Slack,
     }
 }
