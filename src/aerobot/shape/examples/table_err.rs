@@ -13,18 +13,9 @@ fn main() {
             [0.124, 0.152],
         )),
         "venus-wide" => Some((
-            ShapeDesign {
-                r_sp: 3.125,
-                r_zp_top: 6.25,
-                r_zp_bottom: 3.125,
-                m_payload: 100.0,
-                m_fittings: 56.8,
-                areal_density_zp: 0.15,
-                areal_density_sp: 0.69,
-                ..ShapeDesign::nevada()
-            },
-            [0.2674103312060085, 1.6845180536421913],
-            [217.6770533768336, 271.67537851926414],
+            ShapeDesign::venus(),
+            [0.2739906190111314, 1.6845180536421913],
+            [228.32948450423788, 288.06092937397386],
             [0.082, 0.1],
         )),
         // the design ranges (src/aerobot/physics/src/design_range.rs, the presets' parameters;
@@ -36,16 +27,7 @@ fn main() {
             [0.124, 0.152],
         )),
         "venus-design" => Some((
-            ShapeDesign {
-                r_sp: 3.125,
-                r_zp_top: 6.25,
-                r_zp_bottom: 3.125,
-                m_payload: 100.0,
-                m_fittings: 37.8,
-                areal_density_zp: 0.15,
-                areal_density_sp: 0.93,
-                ..ShapeDesign::nevada()
-            },
+            ShapeDesign::venus(),
             [0.256815421726196, 2.3481157894488094],
             [204.97424855079856, 309.2567989797026],
             [0.082, 0.1],
@@ -110,15 +92,7 @@ fn main() {
             }
         };
         n += 1;
-        let e = [
-            a.a_top - b.a_top,
-            a.a_side - b.a_side,
-            a.node_area[0] - b.node_area[0],
-            a.node_area[1] - b.node_area[1],
-            a.node_area[2] - b.node_area[2],
-            a.node_area[3] - b.node_area[3],
-            (a.beta - b.beta).to_degrees(),
-        ];
+        let e = errors(&a, &b);
         for k in 0..7 {
             if e[k].abs() > maxe[k] {
                 maxe[k] = e[k].abs();
@@ -127,10 +101,7 @@ fn main() {
         }
     }
     println!("direct solves {n} in {:?}", t2.elapsed());
-    println!(
-        "max abs err: A_top {:.2e} A_side {:.2e} nodes {:.2e} {:.2e} {:.2e} {:.2e} beta(deg) {:.2e}",
-        maxe[0], maxe[1], maxe[2], maxe[3], maxe[4], maxe[5], maxe[6]
-    );
+    print_errors("max abs err:", &maxe);
     println!("worst {worst}");
     let load = ShapeLoad {
         v_total: 0.5 * (m.v_min_all() + m.v_max()),
@@ -150,7 +121,7 @@ fn main() {
 }
 
 /// Table against direct solves over a (rho_diff, M_net) range: 150 random states, the fill
-/// uniform between the table's floor and V_max; gap states (bridged) are counted apart.
+/// uniform between the table's floor and V_max; gap states (the stand-in) are counted apart.
 fn run_wide((d, rd, mn, ratio): (ShapeDesign, [f64; 2], [f64; 2], [f64; 2])) {
     let range = ShapeRange { rho_diff: rd, m_net: mn, v_min: None };
     let grid: Vec<usize> = std::env::args().skip(2).map(|s| s.parse().unwrap()).collect();
@@ -206,15 +177,7 @@ fn run_wide((d, rd, mn, ratio): (ShapeDesign, [f64; 2], [f64; 2], [f64; 2])) {
             }
         };
         n += 1;
-        let e = [
-            a.a_top - b.a_top,
-            a.a_side - b.a_side,
-            a.node_area[0] - b.node_area[0],
-            a.node_area[1] - b.node_area[1],
-            a.node_area[2] - b.node_area[2],
-            a.node_area[3] - b.node_area[3],
-            (a.beta - b.beta).to_degrees(),
-        ];
+        let e = errors(&a, &b);
         if rdiff <= 0.75 * rd[1] {
             for k in 0..7 {
                 inner[k] = inner[k].max(e[k].abs());
@@ -231,13 +194,28 @@ fn run_wide((d, rd, mn, ratio): (ShapeDesign, [f64; 2], [f64; 2], [f64; 2])) {
         }
     }
     println!("worst {worst}");
+    print_errors("rho_diff <= 0.75 max:", &inner);
+    println!("direct solves {n}, in the branch gap {gap_err} (the table's gap stand-in {bridged})");
+    print_errors("max abs err:", &maxe);
+}
+
+/// Table minus direct: A_top, A_side, the four node areas [m2], beta [deg].
+fn errors(a: &ShapeOutput, b: &ShapeOutput) -> [f64; 7] {
+    let (na, nb) = (a.node_area, b.node_area);
+    [
+        a.a_top - b.a_top,
+        a.a_side - b.a_side,
+        na[0] - nb[0],
+        na[1] - nb[1],
+        na[2] - nb[2],
+        na[3] - nb[3],
+        (a.beta - b.beta).to_degrees(),
+    ]
+}
+
+fn print_errors(label: &str, e: &[f64; 7]) {
     println!(
-        "rho_diff <= 0.75 max: A_top {:.2e} A_side {:.2e} nodes {:.2e} {:.2e} {:.2e} {:.2e} beta(deg) {:.2e}",
-        inner[0], inner[1], inner[2], inner[3], inner[4], inner[5], inner[6]
-    );
-    println!("direct solves {n}, in the branch gap {gap_err} (table flags {bridged} bridged)");
-    println!(
-        "max abs err: A_top {:.2e} A_side {:.2e} nodes {:.2e} {:.2e} {:.2e} {:.2e} beta(deg) {:.2e}",
-        maxe[0], maxe[1], maxe[2], maxe[3], maxe[4], maxe[5], maxe[6]
+        "{label} A_top {:.2e} A_side {:.2e} nodes {:.2e} {:.2e} {:.2e} {:.2e} beta(deg) {:.2e}",
+        e[0], e[1], e[2], e[3], e[4], e[5], e[6]
     );
 }

@@ -5,19 +5,10 @@ use aerobot_shape::*;
 use std::time::Instant;
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let venus = ShapeDesign {
-        r_sp: 3.125,
-        r_zp_top: 6.25,
-        r_zp_bottom: 3.125,
-        m_payload: 100.0,
-        m_fittings: 56.8,
-        areal_density_zp: 0.15,
-        areal_density_sp: 0.69,
-        ..ShapeDesign::nevada()
-    };
+    let venus = ShapeDesign::venus();
     let (d, r) = match a.first().map(|s| s.as_str()) {
         Some("venus") => {
-            (venus.clone(), ShapeRange { rho_diff: [0.3, 2.6], m_net: [100.0, 260.0], v_min: None })
+            (venus.clone(), ShapeRange { rho_diff: [0.3, 2.6], m_net: [200.0, 310.0], v_min: None })
         }
         Some("nevada") => {
             (ShapeDesign::nevada(), ShapeRange { rho_diff: [0.6, 2.2], m_net: [20.0, 40.0], v_min: None })

@@ -27,7 +27,8 @@ pub struct ShapeDesign {
 }
 
 impl ShapeDesign {
-    /// The Nevada subscale prototype (docs/requirements.md section 4 defaults).
+    /// The Nevada subscale prototype (docs/requirements.md section 4 defaults;
+    /// presets/nevada.toml, checked by tests/presets.rs).
     pub fn nevada() -> Self {
         Self {
             r_sp: 1.25,
@@ -41,21 +42,30 @@ impl ShapeDesign {
         }
     }
 
+    /// The Venus preset's design (presets/venus.toml; checked against it by
+    /// tests/presets.rs): the Nevada prototype scaled by 2.5, docs/venus-sizing.md.
+    pub fn venus() -> Self {
+        let nevada = Self::nevada();
+        // the scale 2.5 is exact in binary: 3.125, 6.25 and 3.125 m
+        let scaled = |r: f64| 2.5 * r;
+        Self {
+            r_sp: scaled(nevada.r_sp),
+            r_zp_top: scaled(nevada.r_zp_top),
+            r_zp_bottom: scaled(nevada.r_zp_bottom),
+            areal_density_zp: 0.15,
+            areal_density_sp: 0.93,
+            m_payload: 100.0,
+            m_fittings: 38.0,
+            ..nevada
+        }
+    }
+
     /// The Venus design the shape crate's own tests and examples measure against (and
     /// docs/model-shape.md quotes): the first Venus preset's envelope and films, payload
     /// 100 kg, fittings 74 kg, SP film 0.55 kg/m2. The FMU's design point is
-    /// presets/venus.toml (heavier SP film, lighter fittings).
+    /// [`ShapeDesign::venus`] (heavier SP film, lighter fittings).
     pub fn venus_reference() -> Self {
-        Self {
-            r_sp: 3.125,
-            r_zp_top: 6.25,
-            r_zp_bottom: 3.125,
-            m_payload: 100.0,
-            m_fittings: 74.0,
-            areal_density_zp: 0.15,
-            areal_density_sp: 0.55,
-            ..Self::nevada()
-        }
+        Self { m_fittings: 74.0, areal_density_sp: 0.55, ..Self::venus() }
     }
 
     /// Checks every field; returns the inflated geometry.

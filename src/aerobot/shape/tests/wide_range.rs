@@ -2,20 +2,6 @@
 //! gap", "Table"), for the Nevada design and the Venus preset design.
 use aerobot_shape::*;
 
-fn venus_preset() -> ShapeDesign {
-    // presets/venus.toml
-    ShapeDesign {
-        r_sp: 3.125,
-        r_zp_top: 6.25,
-        r_zp_bottom: 3.125,
-        m_payload: 100.0,
-        m_fittings: 56.8,
-        areal_density_zp: 0.15,
-        areal_density_sp: 0.69,
-        ..ShapeDesign::nevada()
-    }
-}
-
 fn check_built(m: &ShapeModel) {
     let s = m.stats();
     assert!(s.nodes > 0);
@@ -76,27 +62,27 @@ fn low_density_heavy_nevada_range_builds_with_a_bridged_gap() {
 /// full-envelope float density to twice the launch density, SP helium from none to all the
 /// helium) at the Nevada and Venus preset launch states, on a coarse grid that keeps the
 /// range's corner columns.
+/// The table over the widest span's `rho_diff` and `m_net`, checked.
+fn widest_span_table(d: &ShapeDesign, rho_diff: [f64; 2], m_net: [f64; 2]) -> ShapeModel {
+    let m = ShapeModel::with_grid(d, &ShapeRange { rho_diff, m_net, v_min: None }, [3, 2, 9]).unwrap();
+    check_built(&m);
+    m
+}
+
 #[test]
 fn widest_simulation_span_builds_for_nevada() {
     let d = ShapeDesign::nevada();
-    let r = ShapeRange {
-        rho_diff: [0.6234551421517605, 1.763973253993638],
-        m_net: [37.26697432964359, 46.85386316712795],
-        v_min: None,
-    };
-    check_built(&ShapeModel::with_grid(&d, &r, [3, 2, 9]).unwrap());
+    widest_span_table(&d, [0.6234551421517605, 1.763973253993638], [37.26697432964359, 46.85386316712795]);
 }
 
 #[test]
 fn widest_simulation_span_builds_for_venus() {
-    let d = venus_preset();
-    let r = ShapeRange {
-        rho_diff: [0.2674103312060085, 1.6845180536421913],
-        m_net: [217.6770533768336, 271.67537851926414],
-        v_min: None,
-    };
-    let m = ShapeModel::with_grid(&d, &r, [3, 2, 9]).unwrap();
-    check_built(&m);
+    let d = ShapeDesign::venus();
+    let m = widest_span_table(
+        &d,
+        [0.2739906190111314, 1.6845180536421913],
+        [228.32948450423788, 288.06092937397386],
+    );
     // light loads at high density: the family ends where the film wraps round the SP
     // (the shooting's conditioning limit), not at a fold; the floor is still above V_SP
     assert!(m.v_min_all() > d.v_sp() && m.v_min_all() < m.v_max());
@@ -110,16 +96,9 @@ fn widest_simulation_span_builds_for_venus() {
 /// fittings.
 #[test]
 fn a_node_at_the_conditioning_limit_is_bridged_between_its_path_points() {
-    let d = ShapeDesign {
-        r_sp: 3.125,
-        r_zp_top: 6.25,
-        r_zp_bottom: 3.125,
-        m_payload: 110.0,
-        m_fittings: 41.58,
-        areal_density_zp: 0.15,
-        areal_density_sp: 0.93,
-        ..ShapeDesign::nevada()
-    };
+    // (the table does not depend on payload and fittings: the range's M_net holds them)
+    let v = ShapeDesign::venus();
+    let d = ShapeDesign { m_payload: 1.1 * v.m_payload, m_fittings: 1.1 * v.m_fittings, ..v };
     let r = ShapeRange {
         rho_diff: [0.28543984500052816, 2.3481157894488094],
         m_net: [232.53424855079857, 302.70381020272026],
