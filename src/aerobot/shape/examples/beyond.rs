@@ -19,17 +19,7 @@ fn main() {
         };
         match bvp.solve_at_sl(g, guess) {
             Ok(s) => {
-                println!(
-                    "sl {:.4} beta {:.3} zp {:.4} V {:.4} over {:.2e} clear {:.3e} curv {:.4} ft {:.3}",
-                    s.unknowns.s_l,
-                    s.unknowns.beta.to_degrees(),
-                    s.unknowns.z_p,
-                    s.volume,
-                    s.overshoot,
-                    s.sp_clearance,
-                    s.end_curvature,
-                    s.f_tension
-                );
+                println!("sl {:.4} {s}", s.unknowns.s_l);
                 a = b;
                 b = s.unknowns;
             }

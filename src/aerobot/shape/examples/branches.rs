@@ -23,17 +23,6 @@ fn main() {
         }
     }
     for s in &found {
-        println!(
-            "beta {:.3} zp {:.4} V {:.4} over {:.2e} clear {:.3e} curv {:.4} ft {:.3} h {:.3} rmax {:.3}",
-            s.unknowns.beta.to_degrees(),
-            s.unknowns.z_p,
-            s.volume,
-            s.overshoot,
-            s.sp_clearance,
-            s.end_curvature,
-            s.f_tension,
-            s.output.height,
-            s.output.r_max
-        );
+        println!("{s} h {:.3} rmax {:.3}", s.output.height, s.output.r_max);
     }
 }

@@ -30,12 +30,8 @@ const MAGIC: &[u8; 8] = b"AEROSHP\0";
 pub struct TableKey {
     pub format: u32,
     pub bvp_steps: u32,
-    pub r_sp: f64,
-    pub r_zp_top: f64,
-    pub r_zp_bottom: f64,
-    pub cone_half_angle: f64,
-    pub areal_density_zp: f64,
-    pub areal_density_sp: f64,
+    /// The design without what the table does not depend on: payload and fittings zero.
+    pub envelope: ShapeDesign,
 }
 
 impl TableKey {
@@ -43,28 +39,20 @@ impl TableKey {
         Self {
             format: TABLE_FORMAT_VERSION,
             bvp_steps: BVP_STEPS as u32,
-            r_sp: design.r_sp,
-            r_zp_top: design.r_zp_top,
-            r_zp_bottom: design.r_zp_bottom,
-            cone_half_angle: design.cone_half_angle,
-            areal_density_zp: design.areal_density_zp,
-            areal_density_sp: design.areal_density_sp,
+            envelope: ShapeDesign { m_payload: 0.0, m_fittings: 0.0, ..design.clone() },
         }
     }
 
-    /// SHA-256 of the key's fields (bit patterns of the f64s, in declaration order).
+    /// SHA-256 of the key's fields (bit patterns of the f64s, the envelope's in declaration
+    /// order; payload and fittings are not part of it).
     pub fn hash(&self) -> [u8; 32] {
         let mut h = Sha256::new();
         h.update(self.format.to_le_bytes());
         h.update(self.bvp_steps.to_le_bytes());
-        for v in [
-            self.r_sp,
-            self.r_zp_top,
-            self.r_zp_bottom,
-            self.cone_half_angle,
-            self.areal_density_zp,
-            self.areal_density_sp,
-        ] {
+        let e = &self.envelope;
+        for v in
+            [e.r_sp, e.r_zp_top, e.r_zp_bottom, e.cone_half_angle, e.areal_density_zp, e.areal_density_sp]
+        {
             h.update(v.to_bits().to_le_bytes());
         }
         h.finalize().into()

@@ -162,24 +162,35 @@ fn check_load_continuity(m: &ShapeModel, l0: ShapeLoad, rho_atm: [f64; 2], ratio
     assert!(seen_below && seen_above, "the scan must cross the floor");
 }
 
+/// Every check below the floor for one model: over loads spread across `rho_atm` and
+/// `m_sp_gas` with the gas/air density `ratio` (the necked regime's A_top within `tol_a_top`
+/// of direct solves), and continuity in the load from `l0` over the densities `scan`.
+fn check_low_fill(
+    (d, m): (ShapeDesign, ShapeModel),
+    [rho_atm, m_sp_gas]: [[f64; 2]; 2],
+    ratio: f64,
+    tol_a_top: f64,
+    l0: ShapeLoad,
+    scan: [f64; 2],
+) {
+    let spread = loads(rho_atm, ratio, m_sp_gas);
+    check_model(&d, &m, &spread);
+    check_accuracy(&d, &m, &spread, tol_a_top);
+    check_load_continuity(&m, l0, scan, ratio);
+}
+
 #[test]
 fn nevada_low_fill_extension() {
-    let (d, m) = nevada();
-    check_model(&d, &m, &loads([0.85, 1.15], 0.14, [0.5, 3.0]));
-    check_accuracy(&d, &m, &loads([0.85, 1.15], 0.14, [0.5, 3.0]), 1.0);
-    // at 55 m3 the floor (about 43-57 m3 over the range) crosses the volume
+    // at 52 m3 the floor (about 43-57 m3 over the range) crosses the volume
     let l0 = ShapeLoad { v_total: 52.0, rho_atm: 1.0, rho_zp_gas: 0.14, m_sp_gas: 1.5, g: 9.79 };
-    check_load_continuity(&m, l0, [0.86, 1.14], 0.14);
+    check_low_fill(nevada(), [[0.85, 1.15], [0.5, 3.0]], 0.14, 1.0, l0, [0.86, 1.14]);
 }
 
 #[test]
 fn venus_low_fill_extension() {
-    let (d, m) = venus();
-    check_model(&d, &m, &loads([0.34, 1.3], 0.09, [3.5, 19.0]));
-    check_accuracy(&d, &m, &loads([0.34, 1.3], 0.09, [3.5, 19.0]), 10.0);
     // a fill between the floors of the 55 km and 62 km densities
     let l0 = ShapeLoad { v_total: 600.0, rho_atm: 0.6, rho_zp_gas: 0.054, m_sp_gas: 8.0, g: 8.87 };
-    check_load_continuity(&m, l0, [0.35, 1.0], 0.09);
+    check_low_fill(venus(), [[0.34, 1.3], [3.5, 19.0]], 0.09, 10.0, l0, [0.35, 1.0]);
 }
 
 /// Light loads at high density have no necked family (the bubble's opening angle at the

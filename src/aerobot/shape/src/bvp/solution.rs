@@ -65,6 +65,24 @@ pub(crate) fn l_zp(v_zp_gas: f64) -> f64 {
     (v_zp_gas.max(0.0) * 6.0 / PI).cbrt()
 }
 
+/// The unknowns and diagnostics in one line: beta [deg], z_p, the volume, the stretch, the
+/// SP clearance, the end curvature and the tension.
+impl std::fmt::Display for ShapeSolution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "beta {:.3} zp {:.4} V {:.4} over {:.2e} clear {:.3e} curv {:.4} ft {:.3}",
+            self.unknowns.beta.to_degrees(),
+            self.unknowns.z_p,
+            self.volume,
+            self.overshoot,
+            self.sp_clearance,
+            self.end_curvature,
+            self.f_tension
+        )
+    }
+}
+
 impl Bvp {
     /// The fully inflated shape (no free section).
     pub fn full_solution(&self) -> ShapeSolution {

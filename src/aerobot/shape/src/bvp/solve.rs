@@ -128,22 +128,13 @@ impl Bvp {
             return Ok(self.full_solution());
         }
         let p = self.path(g, v_total, 0.02 * self.geom.length())?;
-        self.solve_on_path(g, v_total, &p)
+        self.solve_on_path(g, v_total, &p, &mut None)
     }
 
-    /// Newton on (beta, z_p, s_l) for `v_total`, started from the path (same branch).
-    pub fn solve_on_path(
-        &self,
-        g: LoadGroups,
-        v_total: f64,
-        p: &PathResult,
-    ) -> Result<ShapeSolution, ShapeError> {
-        self.solve_on_path_warm(g, v_total, p, &mut None)
-    }
-
-    /// [`Bvp::solve_on_path`] whose first Newton starts from the Jacobian of a previous
-    /// volume solve (the table's previous node of the column), updated.
-    pub(crate) fn solve_on_path_warm(
+    /// Newton on (beta, z_p, s_l) for `v_total`, started from the path (same branch); the
+    /// first Newton from the Jacobian `jac` of a previous volume solve (the table's previous
+    /// node of the column; `None`: a cold start), updated.
+    pub(crate) fn solve_on_path(
         &self,
         g: LoadGroups,
         v_total: f64,

@@ -154,7 +154,7 @@ impl ShapeModel {
                         continue;
                     }
                 }
-                let sol = match bvp.solve_on_path_warm(*g, v, p, &mut jac) {
+                let sol = match bvp.solve_on_path(*g, v, p, &mut jac) {
                     Ok(sol) => sol,
                     Err(e) => {
                         jac = None;
