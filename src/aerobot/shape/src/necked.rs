@@ -18,7 +18,9 @@
 //! Ft = mu - V_SP + lambda A_fab(s_b), with A_fab the fabricated film area below s_b (the
 //! gathered film keeps its material), and at the axis qn = 2 pi cos(theta_b) / Ft.
 
-use crate::bvp::{curvature, land_on_max, newton, rk4, state_at, theta, Base, Bvp, FreeSection, Jacobian, Y};
+use crate::bvp::{
+    curvature, land_on_max, newton, rk4, state_at, theta, Base, Bvp, FreeSection, Jacobian, Widest, Y,
+};
 use crate::design::{LoadGroups, Regime, ShapeOutput, NODES};
 use crate::error::ShapeError;
 use serde::{Deserialize, Serialize};
@@ -76,9 +78,7 @@ pub struct NeckSolution {
 struct NeckShot {
     end: Y,
     ft: f64,
-    r_max: f64,
-    s_max: f64,
-    a_at_max: f64,
+    widest: Widest,
     overshoot: f64,
     clearance: f64,
 }
@@ -112,7 +112,7 @@ impl Bvp {
         let mut y: Y = state_at(x.theta_b, 2.0 * PI * x.theta_b.cos() / ft, 0.0, 2.0 * r + c);
         let n = self.steps;
         let h = (x.s_l - x.s_b) / n as f64;
-        let (mut r_max, mut s_max, mut a_at_max) = (0.0, x.s_b, 0.0);
+        let mut widest = Widest { r: 0.0, s: x.s_b, area: 0.0 };
         let (mut overshoot, mut clearance) = (f64::NEG_INFINITY, f64::INFINITY);
         for i in 0..n {
             let yn = rk4(&y, h, g.lambda, x.z_p);
@@ -123,20 +123,16 @@ impl Bvp {
             if y[0] > 0.0 && yn[0] <= 0.0 {
                 // the bubble's widest radius inside the step
                 let (hm, ym) = land_on_max(&y, yn, h, g.lambda, x.z_p);
-                if ym[2] > r_max {
-                    (r_max, s_max, a_at_max) = (ym[2], x.s_b + i as f64 * h + hm, ym[5]);
-                }
+                widest.widen(ym[2], x.s_b + i as f64 * h + hm, ym[5]);
             }
             y = yn;
             let si = x.s_b + (i + 1) as f64 * h;
-            if y[2] > r_max {
-                (r_max, s_max, a_at_max) = (y[2], si, y[5]);
-            }
+            widest.widen(y[2], si, y[5]);
             overshoot = overshoot.max(y[2] - self.geom.point(si).r);
             let dz = y[3] - r;
             clearance = clearance.min((y[2] * y[2] + dz * dz).sqrt() - r);
         }
-        Ok(NeckShot { end: y, ft, r_max, s_max, a_at_max, overshoot, clearance })
+        Ok(NeckShot { end: y, ft, widest, overshoot, clearance })
     }
 
     fn neck_volume(&self, x: &NeckUnknowns, shot: &NeckShot) -> f64 {
@@ -224,13 +220,7 @@ impl Bvp {
         let p = gm.point(x.s_l);
         let volume = self.neck_volume(&x, &shot);
         let c = (x.s_b - self.s_wrap()).max(0.0);
-        let free = FreeSection {
-            end: &shot.end,
-            z_p: x.z_p,
-            s_l: x.s_l,
-            widest: (shot.r_max, shot.s_max, shot.a_at_max),
-            volume,
-        };
+        let free = FreeSection { end: &shot.end, z_p: x.z_p, s_l: x.s_l, widest: shot.widest, volume };
         let base = Base {
             beta: PI,
             // the wrapped SP's disc (the column has no width)

@@ -37,6 +37,7 @@ pub(crate) use equations::{curvature, land_on_max, rk4, state_at, theta, Y};
 pub use newton::END_RESIDUAL_TOL;
 pub(crate) use newton::{newton, Jacobian};
 pub use path::PathResult;
+pub(crate) use shooting::Widest;
 pub(crate) use solution::{l_zp, Base, FreeSection};
 pub use solution::{ShapeSolution, ShapeUnknowns};
 

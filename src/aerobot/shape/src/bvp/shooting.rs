@@ -9,13 +9,28 @@ use crate::error::ShapeError;
 use crate::inflated::MeridianPoint;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Maximum of r over the free section and where it is.
+/// The widest point of a free section: its radius, arc length and the free film's area
+/// from the section's start to it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Widest {
+    pub(crate) r: f64,
+    pub(crate) s: f64,
+    pub(crate) area: f64,
+}
+
+impl Widest {
+    /// Moves to the point (r, s, area) of the section when it is wider.
+    pub(crate) fn widen(&mut self, r: f64, s: f64, area: f64) {
+        if r > self.r {
+            *self = Widest { r, s, area };
+        }
+    }
+}
+
+/// The free section's widest point, clearance and stretch.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Track {
-    pub(super) r_max: f64,
-    pub(super) s_max: f64,
-    /// Free-section film area from s0 to s_max.
-    pub(super) a_at_max: f64,
+    pub(super) widest: Widest,
     /// Minimum over the free section of (distance to the SP centre - R_SP).
     pub(super) clearance: f64,
     /// Maximum over the free section of r(s) - r_infl(s) (material circumference excess).
@@ -60,21 +75,14 @@ impl Bvp {
         let n = self.steps;
         let h = (x.s_l - s0) / n as f64;
         let r_sp = self.design.r_sp;
-        let mut tr = Track {
-            r_max: y[2],
-            s_max: s0,
-            a_at_max: 0.0,
-            clearance: f64::INFINITY,
-            overshoot: f64::NEG_INFINITY,
-        };
+        let widest = Widest { r: y[2], s: s0, area: 0.0 };
+        let mut tr = Track { widest, clearance: f64::INFINITY, overshoot: f64::NEG_INFINITY };
         for i in 0..n {
             let yn = rk4(&y, h, g.lambda, x.z_p);
             if track {
                 if y[0] > 0.0 && yn[0] <= 0.0 && h > 0.0 {
                     let (hm, ym) = land_on_max(&y, yn, h, g.lambda, x.z_p);
-                    if ym[2] > tr.r_max {
-                        tr = Track { r_max: ym[2], s_max: s0 + i as f64 * h + hm, a_at_max: ym[5], ..tr };
-                    }
+                    tr.widest.widen(ym[2], s0 + i as f64 * h + hm, ym[5]);
                 }
                 let si = s0 + (i + 1) as f64 * h;
                 tr.overshoot = tr.overshoot.max(yn[2] - self.geom.point(si).r);
@@ -83,8 +91,8 @@ impl Bvp {
             }
             y = yn;
         }
-        if track && y[2] > tr.r_max {
-            tr = Track { r_max: y[2], s_max: x.s_l, a_at_max: y[5], ..tr };
+        if track {
+            tr.widest.widen(y[2], x.s_l, y[5]);
         }
         Ok(Shot { s0, end: y, ft, track: track.then_some(tr) })
     }

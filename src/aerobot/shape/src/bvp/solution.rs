@@ -2,6 +2,7 @@
 //! per node and the assembly of a converged iterate.
 
 use super::equations::{curvature, theta, Y};
+use super::shooting::Widest;
 use super::Bvp;
 use crate::design::{LoadGroups, Regime, ShapeOutput, NODES};
 use crate::error::ShapeError;
@@ -44,8 +45,7 @@ pub(crate) struct FreeSection<'a> {
     pub(crate) end: &'a Y,
     pub(crate) z_p: f64,
     pub(crate) s_l: f64,
-    /// The shot's widest radius, its arc length and the free film's area below it.
-    pub(crate) widest: (f64, f64, f64),
+    pub(crate) widest: Widest,
     /// Enclosed volume V_ZP,gas + V_SP [m3].
     pub(crate) volume: f64,
 }
@@ -149,10 +149,10 @@ impl Bvp {
         let (end, s_l) = (f.end, f.s_l);
         // widest radius of the film out of contact: free section or the apex's equator
         let s_eq = gm.s_widest();
-        let (r_film, s_split, a3) = if s_l < s_eq && gm.r_top() >= f.widest.0 {
+        let (r_film, s_split, a3) = if s_l < s_eq && gm.r_top() >= f.widest.r {
             (gm.r_top(), s_eq, end[5] + gm.area_below(s_eq) - gm.area_below(s_l))
         } else {
-            f.widest
+            (f.widest.r, f.widest.s, f.widest.area)
         };
         let r_max = r_film.max(base.r_max);
         let a_free_apex = end[5] + gm.area() - gm.area_below(s_l);
@@ -189,13 +189,7 @@ impl Bvp {
         let p = self.geom.point(x.s_l);
         let volume = self.volume_of(x, &shot);
         let a1 = 2.0 * PI * r * r * (1.0 - x.beta.cos());
-        let free = FreeSection {
-            end: &shot.end,
-            z_p: x.z_p,
-            s_l: x.s_l,
-            widest: (tr.r_max, tr.s_max, tr.a_at_max),
-            volume,
-        };
+        let free = FreeSection { end: &shot.end, z_p: x.z_p, s_l: x.s_l, widest: tr.widest, volume };
         let base = Base {
             beta: x.beta,
             // the SP's segment below the contact's edge
