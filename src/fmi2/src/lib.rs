@@ -36,42 +36,7 @@ pub mod export {
 
 /// The names of the 34 functions `export_fmi2!` exports: the FMI 2.0 common and
 /// co-simulation functions of `fmi2Functions.h`. Packaging tools check a library for them.
-pub const EXPORTED_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+pub const EXPORTED_FUNCTIONS: [&str; 34] = crate::__fmi2_functions!(names);
 
 /// Every log category an FMU built on this layer uses: the layer's own
 /// ([`LAYER_LOG_CATEGORIES`]) followed by the model's, without duplicates. This is the list
@@ -105,266 +70,110 @@ macro_rules! export_fmi2 {
             static RELEASE: extern "C" fn() = release_process_caches;
         };
 
-        #[unsafe(no_mangle)]
-        pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
-            $crate::ffi::fmi2TypesPlatform.as_ptr()
-        }
+        /// The model the exported functions forward to (the functions are in a module,
+        /// where this name reaches it wherever the macro is used).
+        type __Fmi2ExportedModel = $model;
 
-        #[unsafe(no_mangle)]
-        pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
-            $crate::ffi::fmi2Version.as_ptr()
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetDebugLogging(
-            c: $crate::ffi::fmi2Component,
-            loggingOn: $crate::ffi::fmi2Boolean,
-            nCategories: usize,
-            categories: *const $crate::ffi::fmi2String,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::set_debug_logging::<$model>(c, loggingOn, nCategories, categories) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2Instantiate(
-            instanceName: $crate::ffi::fmi2String,
-            fmuType: $crate::ffi::fmi2Type,
-            fmuGUID: $crate::ffi::fmi2String,
-            fmuResourceLocation: $crate::ffi::fmi2String,
-            functions: *const $crate::ffi::fmi2CallbackFunctions,
-            visible: $crate::ffi::fmi2Boolean,
-            loggingOn: $crate::ffi::fmi2Boolean,
-        ) -> $crate::ffi::fmi2Component {
-            unsafe {
-                $crate::export::instantiate::<$model>(
-                    instanceName,
-                    fmuType,
-                    fmuGUID,
-                    fmuResourceLocation,
-                    functions,
-                    visible,
-                    loggingOn,
-                )
-            }
-        }
-
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::ffi::fmi2Component) {
-            unsafe { $crate::export::free_instance::<$model>(c) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetupExperiment(
-            c: $crate::ffi::fmi2Component,
-            toleranceDefined: $crate::ffi::fmi2Boolean,
-            tolerance: $crate::ffi::fmi2Real,
-            startTime: $crate::ffi::fmi2Real,
-            stopTimeDefined: $crate::ffi::fmi2Boolean,
-            stopTime: $crate::ffi::fmi2Real,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe {
-                $crate::export::setup_experiment::<$model>(
-                    c,
-                    toleranceDefined,
-                    tolerance,
-                    startTime,
-                    stopTimeDefined,
-                    stopTime,
-                )
-            }
-        }
-
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2EnterInitializationMode(
-            c: $crate::ffi::fmi2Component,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::enter_initialization_mode::<$model>(c) }
-        }
-
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2ExitInitializationMode(
-            c: $crate::ffi::fmi2Component,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::exit_initialization_mode::<$model>(c) }
-        }
-
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2Terminate(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::terminate::<$model>(c) }
-        }
-
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2Reset(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::reset::<$model>(c) }
-        }
-
-        $crate::__fmi2_get_set!($model, fmi2GetReal, get_real, *mut $crate::ffi::fmi2Real);
-        $crate::__fmi2_get_set!($model, fmi2GetInteger, get_integer, *mut $crate::ffi::fmi2Integer);
-        $crate::__fmi2_get_set!($model, fmi2GetBoolean, get_boolean, *mut $crate::ffi::fmi2Boolean);
-        $crate::__fmi2_get_set!($model, fmi2GetString, get_string, *mut $crate::ffi::fmi2String);
-        $crate::__fmi2_get_set!($model, fmi2SetReal, set_real, *const $crate::ffi::fmi2Real);
-        $crate::__fmi2_get_set!($model, fmi2SetInteger, set_integer, *const $crate::ffi::fmi2Integer);
-        $crate::__fmi2_get_set!($model, fmi2SetBoolean, set_boolean, *const $crate::ffi::fmi2Boolean);
-        $crate::__fmi2_get_set!($model, fmi2SetString, set_string, *const $crate::ffi::fmi2String);
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2GetFMUstate(
-            c: $crate::ffi::fmi2Component,
-            FMUstate: *mut $crate::ffi::fmi2FMUstate,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::get_fmu_state::<$model>(c, FMUstate) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SetFMUstate(
-            c: $crate::ffi::fmi2Component,
-            FMUstate: $crate::ffi::fmi2FMUstate,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::set_fmu_state::<$model>(c, FMUstate) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2FreeFMUstate(
-            c: $crate::ffi::fmi2Component,
-            FMUstate: *mut $crate::ffi::fmi2FMUstate,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::free_fmu_state::<$model>(c, FMUstate) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-            c: $crate::ffi::fmi2Component,
-            FMUstate: $crate::ffi::fmi2FMUstate,
-            size: *mut usize,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::serialized_fmu_state_size::<$model>(c, FMUstate, size) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2SerializeFMUstate(
-            c: $crate::ffi::fmi2Component,
-            FMUstate: $crate::ffi::fmi2FMUstate,
-            serializedState: *mut $crate::ffi::fmi2Byte,
-            size: usize,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::serialize_fmu_state::<$model>(c, FMUstate, serializedState, size) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-            c: $crate::ffi::fmi2Component,
-            serializedState: *const $crate::ffi::fmi2Byte,
-            size: usize,
-            FMUstate: *mut $crate::ffi::fmi2FMUstate,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::deserialize_fmu_state::<$model>(c, serializedState, size, FMUstate) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case, unused_variables)]
-        pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-            c: $crate::ffi::fmi2Component,
-            vUnknown_ref: *const $crate::ffi::fmi2ValueReference,
-            nUnknown: usize,
-            vKnown_ref: *const $crate::ffi::fmi2ValueReference,
-            nKnown: usize,
-            dvKnown: *const $crate::ffi::fmi2Real,
-            dvUnknown: *mut $crate::ffi::fmi2Real,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::get_directional_derivative::<$model>(c, nUnknown, nKnown) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case, unused_variables)]
-        pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-            c: $crate::ffi::fmi2Component,
-            vr: *const $crate::ffi::fmi2ValueReference,
-            nvr: usize,
-            order: *const $crate::ffi::fmi2Integer,
-            value: *const $crate::ffi::fmi2Real,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::set_real_input_derivatives::<$model>(c, nvr) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case, unused_variables)]
-        pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-            c: $crate::ffi::fmi2Component,
-            vr: *const $crate::ffi::fmi2ValueReference,
-            nvr: usize,
-            order: *const $crate::ffi::fmi2Integer,
-            value: *mut $crate::ffi::fmi2Real,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::get_real_output_derivatives::<$model>(c, nvr) }
-        }
-
-        #[unsafe(no_mangle)]
-        #[allow(non_snake_case)]
-        pub unsafe extern "C" fn fmi2DoStep(
-            c: $crate::ffi::fmi2Component,
-            currentCommunicationPoint: $crate::ffi::fmi2Real,
-            communicationStepSize: $crate::ffi::fmi2Real,
-            noSetFMUStatePriorToCurrentPoint: $crate::ffi::fmi2Boolean,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe {
-                $crate::export::do_step::<$model>(
-                    c,
-                    currentCommunicationPoint,
-                    communicationStepSize,
-                    noSetFMUStatePriorToCurrentPoint,
-                )
-            }
-        }
-
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn fmi2CancelStep(c: $crate::ffi::fmi2Component) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::cancel_step::<$model>(c) }
-        }
-
-        $crate::__fmi2_status!($model, fmi2GetStatus, get_status, $crate::ffi::fmi2Status);
-        $crate::__fmi2_status!($model, fmi2GetRealStatus, get_real_status, $crate::ffi::fmi2Real);
-        $crate::__fmi2_status!($model, fmi2GetIntegerStatus, get_integer_status, $crate::ffi::fmi2Integer);
-        $crate::__fmi2_status!($model, fmi2GetBooleanStatus, get_boolean_status, $crate::ffi::fmi2Boolean);
-        $crate::__fmi2_status!($model, fmi2GetStringStatus, get_string_status, $crate::ffi::fmi2String);
+        $crate::__fmi2_functions!(export);
+        pub use __fmi2_exports::*;
     };
 }
 
+/// The one list of the exported functions, each with its C signature (the types of
+/// `crate::ffi`) and the generic implementation in `instance` it forwards to, in the order
+/// of `fmi2Functions.h`. `(names)` expands to the array of their names, `(export)` to the
+/// functions themselves.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __fmi2_get_set {
-    ($model:ty, $name:ident, $imp:ident, $vt:ty) => {
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            c: $crate::ffi::fmi2Component,
-            vr: *const $crate::ffi::fmi2ValueReference,
-            nvr: usize,
-            value: $vt,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::$imp::<$model>(c, vr, nvr, value) }
+macro_rules! __fmi2_functions {
+    ($mode:ident) => {
+        $crate::__fmi2_expand! { $mode
+            fmi2GetTypesPlatform() -> *const fmi2Char = types_platform;
+            fmi2GetVersion() -> *const fmi2Char = version;
+            fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize,
+                categories: *const fmi2String) -> fmi2Status = set_debug_logging;
+            fmi2Instantiate(instanceName: fmi2String, fmuType: fmi2Type, fmuGUID: fmi2String,
+                fmuResourceLocation: fmi2String, functions: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean, loggingOn: fmi2Boolean) -> fmi2Component = instantiate;
+            fmi2FreeInstance(c: fmi2Component) -> () = free_instance;
+            fmi2SetupExperiment(c: fmi2Component, toleranceDefined: fmi2Boolean, tolerance: fmi2Real,
+                startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> fmi2Status
+                = setup_experiment;
+            fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status = enter_initialization_mode;
+            fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status = exit_initialization_mode;
+            fmi2Terminate(c: fmi2Component) -> fmi2Status = terminate;
+            fmi2Reset(c: fmi2Component) -> fmi2Status = reset;
+            fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *mut fmi2Real) -> fmi2Status = get_real;
+            fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *mut fmi2Integer) -> fmi2Status = get_integer;
+            fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *mut fmi2Boolean) -> fmi2Status = get_boolean;
+            fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *mut fmi2String) -> fmi2Status = get_string;
+            fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *const fmi2Real) -> fmi2Status = set_real;
+            fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *const fmi2Integer) -> fmi2Status = set_integer;
+            fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *const fmi2Boolean) -> fmi2Status = set_boolean;
+            fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                value: *const fmi2String) -> fmi2Status = set_string;
+            fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status = get_fmu_state;
+            fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status = set_fmu_state;
+            fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status = free_fmu_state;
+            fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize)
+                -> fmi2Status = serialized_fmu_state_size;
+            fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte,
+                size: usize) -> fmi2Status = serialize_fmu_state;
+            fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize,
+                FMUstate: *mut fmi2FMUstate) -> fmi2Status = deserialize_fmu_state;
+            fmi2GetDirectionalDerivative(c: fmi2Component, vUnknown_ref: *const fmi2ValueReference,
+                nUnknown: usize, vKnown_ref: *const fmi2ValueReference, nKnown: usize,
+                dvKnown: *const fmi2Real, dvUnknown: *mut fmi2Real) -> fmi2Status
+                = get_directional_derivative;
+            fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status
+                = set_real_input_derivatives;
+            fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
+                order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status
+                = get_real_output_derivatives;
+            fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real,
+                communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean)
+                -> fmi2Status = do_step;
+            fmi2CancelStep(c: fmi2Component) -> fmi2Status = cancel_step;
+            fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status
+                = get_status;
+            fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status
+                = get_real_status;
+            fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer)
+                -> fmi2Status = get_integer_status;
+            fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean)
+                -> fmi2Status = get_boolean_status;
+            fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String)
+                -> fmi2Status = get_string_status;
         }
     };
 }
 
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __fmi2_status {
-    ($model:ty, $name:ident, $imp:ident, $vt:ty) => {
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            c: $crate::ffi::fmi2Component,
-            s: $crate::ffi::fmi2StatusKind,
-            value: *mut $vt,
-        ) -> $crate::ffi::fmi2Status {
-            unsafe { $crate::export::$imp::<$model>(c, s, value) }
+macro_rules! __fmi2_expand {
+    (names $($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty = $imp:ident;)*) => {
+        [$(stringify!($name)),*]
+    };
+    (export $($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty = $imp:ident;)*) => {
+        /// The exported functions, re-exported where `export_fmi2!` is used.
+        #[doc(hidden)]
+        pub mod __fmi2_exports {
+            use $crate::ffi::*;
+            $(
+                #[unsafe(no_mangle)]
+                #[allow(non_snake_case)]
+                pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+                    unsafe { $crate::export::$imp::<super::__Fmi2ExportedModel>($($arg),*) }
+                }
+            )*
         }
     };
 }

@@ -9,67 +9,72 @@ use fmi_sys::fmi2 as h;
 
 fmi2::export_fmi2!(Lag);
 
-const _: h::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-const _: h::fmi2GetVersionTYPE = Some(fmi2GetVersion);
-const _: h::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-const _: h::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-const _: h::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-const _: h::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
-const _: h::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-const _: h::fmi2TerminateTYPE = Some(fmi2Terminate);
-const _: h::fmi2ResetTYPE = Some(fmi2Reset);
-const _: h::fmi2GetRealTYPE = Some(fmi2GetReal);
-const _: h::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-const _: h::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-const _: h::fmi2GetStringTYPE = Some(fmi2GetString);
-const _: h::fmi2SetRealTYPE = Some(fmi2SetReal);
-const _: h::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-const _: h::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-const _: h::fmi2SetStringTYPE = Some(fmi2SetString);
-const _: h::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-const _: h::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-const _: h::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-const _: h::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-const _: h::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-const _: h::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-const _: h::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
-const _: h::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
-const _: h::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
-const _: h::fmi2DoStepTYPE = Some(fmi2DoStep);
-const _: h::fmi2CancelStepTYPE = Some(fmi2CancelStep);
-const _: h::fmi2GetStatusTYPE = Some(fmi2GetStatus);
-const _: h::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-const _: h::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-const _: h::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-const _: h::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+/// Each exported function against its type in the header, and `HEADER_TYPED`, the names
+/// so checked.
+macro_rules! header_typed {
+    ($($f:ident: $t:ident,)*) => {
+        $(const _: h::$t = Some($f);)*
+        const HEADER_TYPED: &[&str] = &[$(stringify!($f)),*];
+    };
+}
+
+header_typed! {
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
+    fmi2GetVersion: fmi2GetVersionTYPE,
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
+    fmi2FreeInstance: fmi2FreeInstanceTYPE,
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
+    fmi2Terminate: fmi2TerminateTYPE,
+    fmi2Reset: fmi2ResetTYPE,
+    fmi2GetReal: fmi2GetRealTYPE,
+    fmi2GetInteger: fmi2GetIntegerTYPE,
+    fmi2GetBoolean: fmi2GetBooleanTYPE,
+    fmi2GetString: fmi2GetStringTYPE,
+    fmi2SetReal: fmi2SetRealTYPE,
+    fmi2SetInteger: fmi2SetIntegerTYPE,
+    fmi2SetBoolean: fmi2SetBooleanTYPE,
+    fmi2SetString: fmi2SetStringTYPE,
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
+    fmi2DoStep: fmi2DoStepTYPE,
+    fmi2CancelStep: fmi2CancelStepTYPE,
+    fmi2GetStatus: fmi2GetStatusTYPE,
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
+}
 
 // fmi2Instantiate takes a pointer to fmi2CallbackFunctions, a struct and therefore a
 // distinct Rust type on each side. Its signature is asserted with the layer's struct in
 // place of the header's, and the two structs are asserted to be the same: same fields,
 // each of the identical type (the conversion below names every field and moves each one
 // without a cast), same size, alignment and offsets.
-const _: Option<
-    unsafe extern "C" fn(
-        h::fmi2String,
-        h::fmi2Type,
-        h::fmi2String,
-        h::fmi2String,
-        *const fmi2::ffi::fmi2CallbackFunctions,
-        h::fmi2Boolean,
-        h::fmi2Boolean,
-    ) -> h::fmi2Component,
-> = Some(fmi2Instantiate);
-const _: h::fmi2InstantiateTYPE = None::<
-    unsafe extern "C" fn(
-        h::fmi2String,
-        h::fmi2Type,
-        h::fmi2String,
-        h::fmi2String,
-        *const h::fmi2CallbackFunctions,
-        h::fmi2Boolean,
-        h::fmi2Boolean,
-    ) -> h::fmi2Component,
->;
+/// The type of fmi2Instantiate with `$cb` for the callback struct.
+macro_rules! instantiate_type {
+    ($cb:ty) => {
+        unsafe extern "C" fn(
+            h::fmi2String,
+            h::fmi2Type,
+            h::fmi2String,
+            h::fmi2String,
+            *const $cb,
+            h::fmi2Boolean,
+            h::fmi2Boolean,
+        ) -> h::fmi2Component
+    };
+}
+const _: Option<instantiate_type!(fmi2::ffi::fmi2CallbackFunctions)> = Some(fmi2Instantiate);
+const _: h::fmi2InstantiateTYPE = None::<instantiate_type!(h::fmi2CallbackFunctions)>;
 
 #[allow(dead_code)]
 fn same_fields(c: fmi2::ffi::fmi2CallbackFunctions) -> h::fmi2CallbackFunctions {
@@ -136,50 +141,18 @@ fn example_library() -> std::path::PathBuf {
 /// library loaded with dlopen, as an importer does.
 #[test]
 fn the_shared_library_exports_the_34_functions_and_runs() {
-    const NAMES: [&str; 34] = [
-        "fmi2GetTypesPlatform",
-        "fmi2GetVersion",
-        "fmi2SetDebugLogging",
-        "fmi2Instantiate",
-        "fmi2FreeInstance",
-        "fmi2SetupExperiment",
-        "fmi2EnterInitializationMode",
-        "fmi2ExitInitializationMode",
-        "fmi2Terminate",
-        "fmi2Reset",
-        "fmi2GetReal",
-        "fmi2GetInteger",
-        "fmi2GetBoolean",
-        "fmi2GetString",
-        "fmi2SetReal",
-        "fmi2SetInteger",
-        "fmi2SetBoolean",
-        "fmi2SetString",
-        "fmi2GetFMUstate",
-        "fmi2SetFMUstate",
-        "fmi2FreeFMUstate",
-        "fmi2SerializedFMUstateSize",
-        "fmi2SerializeFMUstate",
-        "fmi2DeSerializeFMUstate",
-        "fmi2GetDirectionalDerivative",
-        "fmi2SetRealInputDerivatives",
-        "fmi2GetRealOutputDerivatives",
-        "fmi2DoStep",
-        "fmi2CancelStep",
-        "fmi2GetStatus",
-        "fmi2GetRealStatus",
-        "fmi2GetIntegerStatus",
-        "fmi2GetBooleanStatus",
-        "fmi2GetStringStatus",
-    ];
-    let mut published = fmi2::EXPORTED_FUNCTIONS;
-    let mut standard = NAMES;
+    // The standard's names: those the header gives a type for (checked above at compile
+    // time), and fmi2Instantiate.
+    let names: Vec<&str> = HEADER_TYPED.iter().copied().chain(["fmi2Instantiate"]).collect();
+    assert_eq!(names.len(), 34, "{names:?}");
+    let mut published = fmi2::EXPORTED_FUNCTIONS.to_vec();
+    let mut standard = names.clone();
     published.sort_unstable();
     standard.sort_unstable();
     assert_eq!(published, standard, "fmi2::EXPORTED_FUNCTIONS must be the standard's 34 names");
     let so = example_library();
     let lib = unsafe { libloading::Library::new(&so) }.unwrap();
-    for n in NAMES {
+    for n in &names {
         let sym: Result<libloading::Symbol<*const ()>, _> = unsafe { lib.get(n.as_bytes()) };
         assert!(sym.is_ok(), "{n} is not exported by {}", so.display());
     }
@@ -188,24 +161,15 @@ fn the_shared_library_exports_the_34_functions_and_runs() {
             let text = String::from_utf8_lossy(&out.stdout);
             let exported: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
             assert_eq!(exported.len(), 34, "{exported:?}");
-            assert!(exported.iter().all(|e| NAMES.contains(e)), "{exported:?}");
+            assert!(exported.iter().all(|e| names.contains(e)), "{exported:?}");
         }
     }
 
     use fmi2::ffi::*;
     use std::ptr::null;
     unsafe {
-        let inst: libloading::Symbol<
-            unsafe extern "C" fn(
-                fmi2String,
-                fmi2Type,
-                fmi2String,
-                fmi2String,
-                *const fmi2CallbackFunctions,
-                fmi2Boolean,
-                fmi2Boolean,
-            ) -> fmi2Component,
-        > = lib.get(b"fmi2Instantiate").unwrap();
+        let inst: libloading::Symbol<instantiate_type!(fmi2CallbackFunctions)> =
+            lib.get(b"fmi2Instantiate").unwrap();
         let setup: libloading::Symbol<
             unsafe extern "C" fn(fmi2Component, fmi2Boolean, f64, f64, fmi2Boolean, f64) -> fmi2Status,
         > = lib.get(b"fmi2SetupExperiment").unwrap();

@@ -195,6 +195,23 @@ pub unsafe fn free_instance<M: Fmi2Model>(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
 }
 
+/// `fmi2GetTypesPlatform` (generic like every function of the export list, though it
+/// does not depend on the model).
+///
+/// # Safety
+/// None: safe to call in any state, also without an instance.
+pub unsafe fn types_platform<M: Fmi2Model>() -> *const fmi2Char {
+    fmi2TypesPlatform.as_ptr()
+}
+
+/// `fmi2GetVersion`; as [`types_platform`].
+///
+/// # Safety
+/// None.
+pub unsafe fn version<M: Fmi2Model>() -> *const fmi2Char {
+    fmi2Version.as_ptr()
+}
+
 // ---------------------------------------------------------------------------------------
 // Common functions
 // ---------------------------------------------------------------------------------------
@@ -215,40 +232,40 @@ pub unsafe fn set_debug_logging<M: Fmi2Model>(
         .map(|ps| ps.iter().map(|&p| unsafe { opt_str(p) }).collect::<Vec<_>>());
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::SetDebugLogging, |env, inner| {
-        trace(
-            env,
-            &mut inner.log,
-            format_args!("fmi2SetDebugLogging(loggingOn = {logging_on}, nCategories = {n_categories})"),
-        );
-        let on = logging_on != 0;
-        let names = names?;
-        if names.is_empty() {
-            inner.log.enabled = if on { env.all_mask() } else { 0 };
-            return Ok(fmi2OK);
-        }
-        let mut mask = 0u64;
-        for (i, name) in names.iter().enumerate() {
-            let name = name.ok_or_else(|| format!("categories[{i}] is NULL"))?;
-            let idx = env.category_index(name.to_str().unwrap_or("")).ok_or_else(|| {
-                format!(
-                    "unknown log category \"{}\" (categories[{i}]); known: {}",
-                    name.to_string_lossy(),
-                    env.category_names().join(", ")
-                )
-            })?;
-            mask |= 1 << idx;
-        }
-        if mask & (1 << log::CAT_ALL) != 0 {
-            mask = env.all_mask();
-        }
-        if on {
-            inner.log.enabled = mask;
-        } else {
-            inner.log.enabled &= !mask;
-        }
-        Ok(fmi2OK)
-    })
+    call::<M>(
+        inst,
+        Func::SetDebugLogging,
+        format_args!("fmi2SetDebugLogging(loggingOn = {logging_on}, nCategories = {n_categories})"),
+        |env, inner| {
+            let on = logging_on != 0;
+            let names = names?;
+            if names.is_empty() {
+                inner.log.enabled = if on { env.all_mask() } else { 0 };
+                return Ok(fmi2OK);
+            }
+            let mut mask = 0u64;
+            for (i, name) in names.iter().enumerate() {
+                let name = name.ok_or_else(|| format!("categories[{i}] is NULL"))?;
+                let idx = env.category_index(name.to_str().unwrap_or("")).ok_or_else(|| {
+                    format!(
+                        "unknown log category \"{}\" (categories[{i}]); known: {}",
+                        name.to_string_lossy(),
+                        env.category_names().join(", ")
+                    )
+                })?;
+                mask |= 1 << idx;
+            }
+            if mask & (1 << log::CAT_ALL) != 0 {
+                mask = env.all_mask();
+            }
+            if on {
+                inner.log.enabled = mask;
+            } else {
+                inner.log.enabled &= !mask;
+            }
+            Ok(fmi2OK)
+        },
+    )
 }
 
 /// `fmi2SetupExperiment`.
@@ -265,37 +282,57 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::SetupExperiment, |env, inner| {
-        trace(
-            env,
-            &mut inner.log,
-            format_args!(
-                "fmi2SetupExperiment(toleranceDefined = {tolerance_defined}, tolerance = {tolerance}, \
+    call::<M>(
+        inst,
+        Func::SetupExperiment,
+        format_args!(
+            "fmi2SetupExperiment(toleranceDefined = {tolerance_defined}, tolerance = {tolerance}, \
                  startTime = {start_time}, stopTimeDefined = {stop_time_defined}, stopTime = {stop_time})"
-            ),
-        );
-        let tol = (tolerance_defined != 0).then_some(tolerance);
-        if let Some(t) = tol {
-            if !(t > 0.0 && t.is_finite()) {
-                return Err(format!("tolerance = {t} must be positive and finite"));
+        ),
+        |env, inner| {
+            let tol = (tolerance_defined != 0).then_some(tolerance);
+            if let Some(t) = tol {
+                if !(t > 0.0 && t.is_finite()) {
+                    return Err(format!("tolerance = {t} must be positive and finite"));
+                }
             }
-        }
-        if !start_time.is_finite() {
-            return Err(format!("startTime = {start_time} is not finite"));
-        }
-        let stop = (stop_time_defined != 0).then_some(stop_time);
-        if let Some(s) = stop {
-            if !(s.is_finite() && s >= start_time) {
-                return Err(format!("stopTime = {s} must be finite and not before startTime = {start_time}"));
+            if !start_time.is_finite() {
+                return Err(format!("startTime = {start_time} is not finite"));
             }
-        }
-        let exp = Experiment { tolerance: tol, start_time, stop_time: stop };
-        inner.model.setup_experiment(&exp, &mut Logger::new(env, &mut inner.log))?;
-        inner.lay.time = start_time;
-        inner.lay.start_time = start_time;
-        inner.lay.stop_time = stop;
-        inner.lay.tolerance = tol;
-        inner.lay.setup_done = true;
+            let stop = (stop_time_defined != 0).then_some(stop_time);
+            if let Some(s) = stop {
+                if !(s.is_finite() && s >= start_time) {
+                    return Err(format!(
+                        "stopTime = {s} must be finite and not before startTime = {start_time}"
+                    ));
+                }
+            }
+            let exp = Experiment { tolerance: tol, start_time, stop_time: stop };
+            inner.model.setup_experiment(&exp, &mut Logger::new(env, &mut inner.log))?;
+            inner.lay.time = start_time;
+            inner.lay.start_time = start_time;
+            inner.lay.stop_time = stop;
+            inner.lay.tolerance = tol;
+            inner.lay.setup_done = true;
+            Ok(warned_status(&inner.log))
+        },
+    )
+}
+
+/// [`call`] for a function that takes only the handle and ends fmi2OK (fmi2Warning after a
+/// logged warning): traced by its name.
+///
+/// # Safety
+/// `c` NULL or a live handle of this model.
+unsafe fn transition<M: Fmi2Model>(
+    c: fmi2Component,
+    func: Func,
+    f: impl FnOnce(&Env, &mut Inner<M>) -> Result<(), String>,
+) -> fmi2Status {
+    // SAFETY: `c` is NULL or a live handle of this model (the caller's contract).
+    let inst = unsafe { instance_ref::<M>(c) };
+    call::<M>(inst, func, format_args!("{}", func.name()), |env, inner| {
+        f(env, inner)?;
         Ok(warned_status(&inner.log))
     })
 }
@@ -306,22 +343,22 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
 /// `c` NULL or a live handle of this model.
 pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::EnterInitializationMode, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2EnterInitializationMode"));
-        if !inner.lay.setup_done {
-            // The standard requires fmi2SetupExperiment first; importers that skip it
-            // get the defaults (start 0, no tolerance, no stop time).
-            let exp = Experiment { tolerance: None, start_time: 0.0, stop_time: None };
-            inner.model.setup_experiment(&exp, &mut Logger::new(env, &mut inner.log))?;
-            inner.lay.time = 0.0;
-            inner.lay.start_time = 0.0;
-            inner.lay.setup_done = true;
-        }
-        inner.model.enter_initialization_mode(&mut Logger::new(env, &mut inner.log))?;
-        inner.lay.state = State::InitializationMode;
-        Ok(warned_status(&inner.log))
-    })
+    unsafe {
+        transition::<M>(c, Func::EnterInitializationMode, |env, inner| {
+            if !inner.lay.setup_done {
+                // The standard requires fmi2SetupExperiment first; importers that skip it
+                // get the defaults (start 0, no tolerance, no stop time).
+                let exp = Experiment { tolerance: None, start_time: 0.0, stop_time: None };
+                inner.model.setup_experiment(&exp, &mut Logger::new(env, &mut inner.log))?;
+                inner.lay.time = 0.0;
+                inner.lay.start_time = 0.0;
+                inner.lay.setup_done = true;
+            }
+            inner.model.enter_initialization_mode(&mut Logger::new(env, &mut inner.log))?;
+            inner.lay.state = State::InitializationMode;
+            Ok(())
+        })
+    }
 }
 
 /// `fmi2ExitInitializationMode`.
@@ -330,15 +367,15 @@ pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2S
 /// `c` NULL or a live handle of this model.
 pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::ExitInitializationMode, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2ExitInitializationMode"));
-        inner.model.exit_initialization_mode(&mut Logger::new(env, &mut inner.log))?;
-        inner.lay.state = State::StepComplete;
-        inner.lay.last_successful_time = inner.lay.time;
-        inner.lay.terminated = false;
-        Ok(warned_status(&inner.log))
-    })
+    unsafe {
+        transition::<M>(c, Func::ExitInitializationMode, |env, inner| {
+            inner.model.exit_initialization_mode(&mut Logger::new(env, &mut inner.log))?;
+            inner.lay.state = State::StepComplete;
+            inner.lay.last_successful_time = inner.lay.time;
+            inner.lay.terminated = false;
+            Ok(())
+        })
+    }
 }
 
 /// `fmi2Terminate`.
@@ -347,13 +384,13 @@ pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2St
 /// `c` NULL or a live handle of this model.
 pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::Terminate, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2Terminate"));
-        inner.model.terminate(&mut Logger::new(env, &mut inner.log))?;
-        inner.lay.state = State::Terminated;
-        Ok(warned_status(&inner.log))
-    })
+    unsafe {
+        transition::<M>(c, Func::Terminate, |env, inner| {
+            inner.model.terminate(&mut Logger::new(env, &mut inner.log))?;
+            inner.lay.state = State::Terminated;
+            Ok(())
+        })
+    }
 }
 
 /// `fmi2Reset`: back to the instantiated state with every variable at its start value.
@@ -362,12 +399,12 @@ pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
 /// `c` NULL or a live handle of this model.
 pub unsafe fn reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::Reset, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2Reset"));
-        inner.model.reset(&mut Logger::new(env, &mut inner.log))?;
-        inner.lay = Layer::initial();
-        inner.strings.clear();
-        Ok(warned_status(&inner.log))
-    })
+    unsafe {
+        transition::<M>(c, Func::Reset, |env, inner| {
+            inner.model.reset(&mut Logger::new(env, &mut inner.log))?;
+            inner.lay = Layer::initial();
+            inner.strings.clear();
+            Ok(())
+        })
+    }
 }

@@ -1,7 +1,7 @@
 //! Co-simulation: fmi2DoStep (time and communication-point checks, fmi2Discard bookkeeping),
 //! the fmi2GetXXXStatus functions and fmi2CancelStep.
 
-use super::{call, instance_ref, trace, warned_status, Instance};
+use super::{call, instance_ref, warned_status};
 use crate::ffi::*;
 use crate::log::{self, Logger};
 use crate::machine::{Func, State};
@@ -14,22 +14,17 @@ use crate::serial::Layer;
 /// `c` NULL or a live handle of this model.
 pub unsafe fn do_step<M: Fmi2Model>(
     c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    tc: fmi2Real,
+    h: fmi2Real,
+    no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::DoStep, |env, inner| {
-        let (tc, h) = (current_communication_point, communication_step_size);
-        trace(
-            env,
-            &mut inner.log,
-            format_args!(
-                "fmi2DoStep(currentCommunicationPoint = {tc}, communicationStepSize = {h}, \
-                 noSetFMUStatePriorToCurrentPoint = {no_set_fmu_state_prior_to_current_point})"
-            ),
-        );
+    let args = format_args!(
+        "fmi2DoStep(currentCommunicationPoint = {tc}, communicationStepSize = {h}, \
+         noSetFMUStatePriorToCurrentPoint = {no_set_prior})"
+    );
+    call::<M>(inst, Func::DoStep, args, |env, inner| {
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("communicationStepSize = {h} must be positive and finite"));
         }
@@ -56,7 +51,7 @@ pub unsafe fn do_step<M: Fmi2Model>(
                 ));
             }
         }
-        let step = Step { t, t_end, h, no_set_fmu_state_prior: no_set_fmu_state_prior_to_current_point != 0 };
+        let step = Step { t, t_end, h, no_set_fmu_state_prior: no_set_prior != 0 };
         match inner.model.do_step(&step, &mut Logger::new(env, &mut inner.log)) {
             StepOutcome::Ok => {
                 inner.lay.time = t_end;
@@ -96,24 +91,28 @@ fn kind_name(s: fmi2StatusKind) -> &'static str {
     }
 }
 
-/// Shared part of the fmi2GetXXXStatus functions. "If a status is required which cannot be
-/// retrieved by the slave it returns fmi2Discard" (standard section 4.2.3).
+/// Shared part of the fmi2GetXXXStatus functions: `answer` gives the status of kind `s`
+/// this function can report. "If a status is required which cannot be retrieved by the
+/// slave it returns fmi2Discard" (standard section 4.2.3).
 ///
-fn get_status_common<M: Fmi2Model, T>(
-    inst: Option<&Instance<M>>,
+/// # Safety
+/// `c` NULL or a live handle of this model; `value` NULL (refused) or writable.
+unsafe fn get_status_of<M: Fmi2Model, T>(
+    (c, s, value): (fmi2Component, fmi2StatusKind, *mut T),
     func: Func,
-    s: fmi2StatusKind,
-    value: Option<&mut T>,
-    answer: impl FnOnce(&Layer) -> Option<T>,
     type_name: &'static str,
+    answer: fn(fmi2StatusKind, &Layer) -> Option<T>,
 ) -> fmi2Status {
-    call::<M>(inst, func, |env, inner| {
-        trace(env, &mut inner.log, format_args!("{}({})", func.name(), kind_name(s)));
+    // SAFETY: `c` is NULL or a live handle of this model (the caller's contract).
+    let inst = unsafe { instance_ref::<M>(c) };
+    // SAFETY: `value` is NULL or writable (the caller's contract).
+    let value = unsafe { value.as_mut() };
+    call::<M>(inst, func, format_args!("{}({})", func.name(), kind_name(s)), |env, inner| {
         if s > fmi2Terminated {
             return Err(format!("s = {s} is not an fmi2StatusKind"));
         }
         let value = value.ok_or("value is NULL")?;
-        if let Some(v) = answer(&inner.lay) {
+        if let Some(v) = answer(s, &inner.lay) {
             *value = v;
             return Ok(fmi2OK);
         }
@@ -134,98 +133,35 @@ fn get_status_common<M: Fmi2Model, T>(
     })
 }
 
-/// `fmi2GetStatus`: always fmi2Discard (no asynchronous steps).
-///
-/// # Safety
-/// `value` NULL (refused) or writable.
-pub unsafe fn get_status<M: Fmi2Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    // SAFETY: `value` is NULL or writable (the function's contract).
-    let value = unsafe { value.as_mut() };
-    get_status_common::<M, _>(inst, Func::GetStatus, s, value, |_| None, "fmi2Status")
+/// The fmi2GetXXXStatus functions, from one row each: the function, its `Func`, the C type
+/// of the value, and which status it answers.
+macro_rules! status_functions {
+    ($($(#[$doc:meta])* $name:ident($func:ident, $t:ident) $answer:expr;)*) => {$(
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `c` NULL or a live handle of this model; `value` NULL (refused) or writable.
+        pub unsafe fn $name<M: Fmi2Model>(c: fmi2Component, s: fmi2StatusKind, value: *mut $t) -> fmi2Status {
+            let answer: fn(fmi2StatusKind, &Layer) -> Option<$t> = $answer;
+            // SAFETY: the function's contract.
+            unsafe { get_status_of::<M, $t>((c, s, value), Func::$func, stringify!($t), answer) }
+        }
+    )*};
 }
 
-/// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
-///
-/// # Safety
-/// `value` NULL (refused) or writable.
-pub unsafe fn get_real_status<M: Fmi2Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    // SAFETY: `value` is NULL or writable (the function's contract).
-    let value = unsafe { value.as_mut() };
-    get_status_common::<M, _>(
-        inst,
-        Func::GetRealStatus,
-        s,
-        value,
-        |lay| (s == fmi2LastSuccessfulTime).then_some(lay.last_successful_time),
-        "fmi2Real",
-    )
-}
-
-/// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status.
-///
-/// # Safety
-/// `value` NULL (refused) or writable.
-pub unsafe fn get_integer_status<M: Fmi2Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    // SAFETY: `value` is NULL or writable (the function's contract).
-    let value = unsafe { value.as_mut() };
-    get_status_common::<M, _>(inst, Func::GetIntegerStatus, s, value, |_| None, "fmi2Integer")
-}
-
-/// `fmi2GetBooleanStatus`: fmi2Terminated.
-///
-/// # Safety
-/// `value` NULL (refused) or writable.
-pub unsafe fn get_boolean_status<M: Fmi2Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    // SAFETY: `value` is NULL or writable (the function's contract).
-    let value = unsafe { value.as_mut() };
-    get_status_common::<M, _>(
-        inst,
-        Func::GetBooleanStatus,
-        s,
-        value,
-        |lay| (s == fmi2Terminated).then_some(if lay.terminated { fmi2True } else { fmi2False }),
-        "fmi2Boolean",
-    )
-}
-
-/// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
-///
-/// # Safety
-/// `value` NULL (refused) or writable.
-pub unsafe fn get_string_status<M: Fmi2Model>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    let inst = unsafe { instance_ref::<M>(c) };
-    // SAFETY: `value` is NULL or writable (the function's contract).
-    let value = unsafe { value.as_mut() };
-    get_status_common::<M, _>(inst, Func::GetStringStatus, s, value, |_| None, "fmi2String")
+status_functions! {
+    /// `fmi2GetStatus`: always fmi2Discard (no asynchronous steps).
+    get_status(GetStatus, fmi2Status) |_, _| None;
+    /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
+    get_real_status(GetRealStatus, fmi2Real)
+        |s, lay| (s == fmi2LastSuccessfulTime).then_some(lay.last_successful_time);
+    /// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status.
+    get_integer_status(GetIntegerStatus, fmi2Integer) |_, _| None;
+    /// `fmi2GetBooleanStatus`: fmi2Terminated.
+    get_boolean_status(GetBooleanStatus, fmi2Boolean)
+        |s, lay| (s == fmi2Terminated).then_some(if lay.terminated { fmi2True } else { fmi2False });
+    /// `fmi2GetStringStatus`: fmi2PendingStatus is never available.
+    get_string_status(GetStringStatus, fmi2String) |_, _| None;
 }
 
 /// `fmi2CancelStep`: never legal here (no step is ever in progress).
@@ -236,5 +172,7 @@ pub unsafe fn cancel_step<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // The state check in `call` rejects it in every state this layer can be in.
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::CancelStep, |_, _| Err("no asynchronous step is in progress".into()))
+    call::<M>(inst, Func::CancelStep, format_args!("fmi2CancelStep"), |_, _| {
+        Err("no asynchronous step is in progress".into())
+    })
 }

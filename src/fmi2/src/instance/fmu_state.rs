@@ -1,7 +1,7 @@
 //! FMU states: fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate and their serialization
 //! (the envelope itself is in `serial.rs`).
 
-use super::{call, in_slice, instance_ref, out_slice, trace, Inner};
+use super::{call, in_slice, instance_ref, out_slice, Inner};
 use crate::ffi::*;
 use crate::machine::Func;
 use crate::model::Fmi2Model;
@@ -65,8 +65,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(c: fmi2Component, fmu_state: *mut fmi2
     let slot = unsafe { fmu_state.as_mut() };
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::GetFMUstate, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2GetFMUstate"));
+    call::<M>(inst, Func::GetFMUstate, format_args!("fmi2GetFMUstate"), |_, inner| {
         let slot = slot.ok_or("the FMUstate pointer is NULL")?;
         let model = inner.model.get_state();
         let layer = inner.lay;
@@ -83,8 +82,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(c: fmi2Component, fmu_state: *mut fmi2
 pub unsafe fn set_fmu_state<M: Fmi2Model>(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::SetFMUstate, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2SetFMUstate({fmu_state:p})"));
+    call::<M>(inst, Func::SetFMUstate, format_args!("fmi2SetFMUstate({fmu_state:p})"), |_, inner| {
         // Split borrows: the saved state (in `states`) is read while the model is written.
         let Inner { model, lay, states, .. } = inner;
         let st = state_mut(states, fmu_state)?;
@@ -103,8 +101,7 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(c: fmi2Component, fmu_state: *mut fmi
     let slot = unsafe { fmu_state.as_mut() };
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::FreeFMUstate, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2FreeFMUstate"));
+    call::<M>(inst, Func::FreeFMUstate, format_args!("fmi2FreeFMUstate"), |_, inner| {
         let Some(slot) = slot.filter(|s| !s.is_null()) else {
             return Ok(fmi2OK);
         };
@@ -137,13 +134,17 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
     let size = unsafe { size.as_mut() };
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::SerializedFMUstateSize, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2SerializedFMUstateSize({fmu_state:p})"));
-        let size = size.ok_or("size is NULL")?;
-        let Inner { guid, states, .. } = inner;
-        *size = serialized::<M>(guid, state_mut(states, fmu_state)?).len();
-        Ok(fmi2OK)
-    })
+    call::<M>(
+        inst,
+        Func::SerializedFMUstateSize,
+        format_args!("fmi2SerializedFMUstateSize({fmu_state:p})"),
+        |_, inner| {
+            let size = size.ok_or("size is NULL")?;
+            let Inner { guid, states, .. } = inner;
+            *size = serialized::<M>(guid, state_mut(states, fmu_state)?).len();
+            Ok(fmi2OK)
+        },
+    )
 }
 
 /// `fmi2SerializeFMUstate`.
@@ -164,22 +165,26 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
     };
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::SerializeFMUstate, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2SerializeFMUstate({fmu_state:p}, size = {size})"));
-        let out = out?;
-        let Inner { guid, states, .. } = inner;
-        let bytes = serialized::<M>(guid, state_mut(states, fmu_state)?);
-        if out.len() < bytes.len() {
-            return Err(format!(
+    call::<M>(
+        inst,
+        Func::SerializeFMUstate,
+        format_args!("fmi2SerializeFMUstate({fmu_state:p}, size = {size})"),
+        |_, inner| {
+            let out = out?;
+            let Inner { guid, states, .. } = inner;
+            let bytes = serialized::<M>(guid, state_mut(states, fmu_state)?);
+            if out.len() < bytes.len() {
+                return Err(format!(
                 "size = {size} is smaller than the serialized state ({} bytes, from fmi2SerializedFMUstateSize)",
                 bytes.len()
             ));
-        }
-        for (slot, &b) in out.iter_mut().zip(bytes) {
-            slot.write(b);
-        }
-        Ok(fmi2OK)
-    })
+            }
+            for (slot, &b) in out.iter_mut().zip(bytes) {
+                slot.write(b);
+            }
+            Ok(fmi2OK)
+        },
+    )
 }
 
 /// `fmi2DeSerializeFMUstate`: corrupt, truncated or foreign bytes give fmi2Error.
@@ -203,13 +208,17 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
     let slot = unsafe { fmu_state.as_mut() };
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
     let inst = unsafe { instance_ref::<M>(c) };
-    call::<M>(inst, Func::DeSerializeFMUstate, |env, inner| {
-        trace(env, &mut inner.log, format_args!("fmi2DeSerializeFMUstate(size = {size})"));
-        let bytes = bytes?;
-        let slot = slot.ok_or("the FMUstate pointer is NULL")?;
-        let (layer, model_bytes) = serial::decode(bytes, &inner.guid)?;
-        let model = M::deserialize_state(model_bytes).map_err(|e| format!("the model's state: {e}"))?;
-        inner.store_state(slot, layer, model)?;
-        Ok(fmi2OK)
-    })
+    call::<M>(
+        inst,
+        Func::DeSerializeFMUstate,
+        format_args!("fmi2DeSerializeFMUstate(size = {size})"),
+        |_, inner| {
+            let bytes = bytes?;
+            let slot = slot.ok_or("the FMUstate pointer is NULL")?;
+            let (layer, model_bytes) = serial::decode(bytes, &inner.guid)?;
+            let model = M::deserialize_state(model_bytes).map_err(|e| format!("the model's state: {e}"))?;
+            inner.store_state(slot, layer, model)?;
+            Ok(fmi2OK)
+        },
+    )
 }

@@ -118,14 +118,15 @@ fn hint(func: Func) -> &'static str {
 }
 
 /// Run `f` on the instance `inst` (`None`: the handle was NULL or not ours, fmi2Error): the
-/// busy check, the state-machine check, panic catching, and the state transitions that
-/// follow from the result (fmi2Error -> error, panic -> fatal). `f` returns the status, or
-/// `Err(message)` for fmi2Error. Each FMI function first turns its raw arguments into
+/// busy check, the state-machine check, the trace of the call (`args`, under logFmiCalls),
+/// panic catching, and the state transitions that follow from the result (fmi2Error ->
+/// error, panic -> fatal). `f` returns the status, or `Err(message)` for fmi2Error. Each FMI function first turns its raw arguments into
 /// references (the handle with [`instance_ref`], arrays with [`in_slice`] and
 /// [`out_slice`]); `f` is safe code.
 fn call<M: Fmi2Model>(
     inst: Option<&Instance<M>>,
     func: Func,
+    args: std::fmt::Arguments<'_>,
     f: impl FnOnce(&Env, &mut Inner<M>) -> Result<fmi2Status, String>,
 ) -> fmi2Status {
     let Some(inst) = inst else {
@@ -160,7 +161,10 @@ fn call<M: Fmi2Model>(
         return fmi2Error;
     }
     inner.log.warned = false;
-    let r = catch_unwind(AssertUnwindSafe(|| f(env, &mut *inner)));
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        trace(env, &mut inner.log, args);
+        f(env, &mut *inner)
+    }));
     // SAFETY: as above; the closure and its borrow are gone.
     let inner = unsafe { &mut *inst.inner.get() };
     match r {
