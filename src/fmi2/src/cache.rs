@@ -3,6 +3,7 @@
 //! an importer that closes one FMU and opens the next (dlclose, dlopen) then loses nothing
 //! per load (tests/leak/run, docs/robustness.md).
 
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// A value shared by every instance of the process, released on unload. Users hold an
@@ -33,6 +34,48 @@ impl<T> ProcessCache<T> {
 }
 
 impl<T> Default for ProcessCache<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// What an FMU derives from its resources directory (a preset's start values, the
+/// variables and GUID of its model description), computed once per directory and process,
+/// not at every instantiation; released on unload like a [`ProcessCache`].
+pub struct DesignCache<D> {
+    designs: Mutex<Vec<(Option<PathBuf>, Arc<D>)>>,
+}
+
+impl<D> DesignCache<D> {
+    pub const fn new() -> Self {
+        Self { designs: Mutex::new(Vec::new()) }
+    }
+
+    /// The design of `resources`, built by `build` on first use.
+    pub fn get(
+        &self,
+        resources: Option<&Path>,
+        build: impl FnOnce(Option<&Path>) -> Result<D, String>,
+    ) -> Result<Arc<D>, String> {
+        // push and `release`'s take are the only mutations, so a lock poisoned by a panic
+        // elsewhere is still usable.
+        let mut designs = self.designs.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, d)) = designs.iter().find(|(k, _)| k.as_deref() == resources) {
+            return Ok(Arc::clone(d));
+        }
+        let d = Arc::new(build(resources)?);
+        designs.push((resources.map(Path::to_path_buf), Arc::clone(&d)));
+        Ok(d)
+    }
+
+    /// Drops the process's references (never panics: called from a library destructor).
+    pub fn release(&self) {
+        let taken = std::mem::take(&mut *self.designs.lock().unwrap_or_else(|e| e.into_inner()));
+        drop(taken);
+    }
+}
+
+impl<D> Default for DesignCache<D> {
     fn default() -> Self {
         Self::new()
     }

@@ -17,15 +17,16 @@
 //!   the parameter `environment` says, and logs which; `fmi2DoStep` advances it and logs
 //!   envelope-limit events.
 
-use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::path::Path;
+use std::sync::Arc;
 
 use aerobot_physics::shape::ShapeModel;
 use aerobot_physics::simulation::{SavedSimulation, Simulation, StepError};
 use aerobot_physics::{EnvironmentModel, EnvironmentSource, ModelValues, Params};
 use aerobot_variables::{self as table, LOG_EVENTS, MODEL_LOG_CATEGORIES};
-use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetOutcome, Step, StepOutcome};
-use model_description::{Causality, Entry, LogCategory, Value, Variable, VrIndex};
+use fmi2::{DesignCache, Experiment, Fmi2Model, InstantiateContext, Logger, SetOutcome, Step, StepOutcome};
+use fmi2::{Table, TableModel};
+use model_description::{Causality, Entry, LogCategory, Value, Variable};
 use serde::{Deserialize, Serialize};
 
 /// The preset file `fmu-build` puts into the FMU's resources.
@@ -75,36 +76,23 @@ struct Design {
     table_note: String,
 }
 
+/// The design points computed so far, by resources directory, and the variable table
+/// (released on unload).
+static DESIGNS: DesignCache<Design> = DesignCache::new();
+static TABLE: Table<ModelValues> = Table::new(table::table);
+
 /// The design point of the FMU whose resources are at `resources`, computed on first use.
-/// The design points computed so far, by resources directory (released on unload).
-static DESIGNS: Mutex<Vec<(Option<PathBuf>, Arc<Design>)>> = Mutex::new(Vec::new());
-/// The variable table's value-reference index (released on unload).
-static INDEX: ProcessCache<VrIndex> = ProcessCache::new();
-
 fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
-    let key = resources.map(Path::to_path_buf);
-    // A panic elsewhere while the lock was held cannot leave the list half-written (push
-    // and the unload's take are the only mutations), so a poisoned lock is still usable.
-    let mut designs = DESIGNS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, d)) = designs.iter().find(|(k, _)| *k == key) {
-        return Ok(Arc::clone(d));
-    }
-    let defaults = start_values(resources)?;
-    let table_note = preload_table(resources);
-    let d = Arc::new(Design {
-        variables: table::variables(&defaults),
-        guid: table::guid(&defaults),
-        defaults,
-        table_note,
-    });
-    designs.push((key, Arc::clone(&d)));
-    Ok(d)
-}
-
-/// The variable table's value-reference index, built once per process.
-fn index() -> Arc<VrIndex> {
-    // The table's value references are unique (aerobot-variables' tests, check_table).
-    INDEX.get_or_init(|| VrIndex::new(table::table()).expect("unique value references"))
+    DESIGNS.get(resources, |resources| {
+        let defaults = start_values(resources)?;
+        let table_note = preload_table(resources);
+        Ok(Design {
+            variables: table::variables(&defaults),
+            guid: table::guid(&defaults),
+            defaults,
+            table_note,
+        })
+    })
 }
 
 /// What a saved FMU state holds: every variable's value and the simulation (integrator,
@@ -170,10 +158,6 @@ pub struct Aerobot {
 }
 
 impl Aerobot {
-    fn entry(&self, vr: u32) -> Result<&'static Entry<ModelValues>, String> {
-        index().get(vr).map(|row| &table::table()[row]).ok_or_else(|| format!("unknown value reference {vr}"))
-    }
-
     /// The initial state from the values set so far (initialization by free lift, shape
     /// table), computed once and kept until a value is set.
     fn initial_simulation(&mut self) -> Result<&Simulation, String> {
@@ -208,17 +192,27 @@ impl Aerobot {
         }
         Ok(())
     }
+}
 
-    fn read(&mut self, vr: u32) -> Result<Value, String> {
-        let e = self.entry(vr)?;
+impl TableModel for Aerobot {
+    type Values = ModelValues;
+
+    fn table() -> &'static Table<ModelValues> {
+        &TABLE
+    }
+
+    fn values(&self) -> &ModelValues {
+        &self.state.values
+    }
+
+    fn prepare_read(&mut self, e: &'static Entry<ModelValues>) -> Result<(), String> {
         if e.causality == Causality::Output {
             self.refresh_outputs()?;
         }
-        Ok(e.get(&self.state.values))
+        Ok(())
     }
 
-    fn write(&mut self, vr: u32, value: Value) -> Result<SetOutcome, String> {
-        let e = self.entry(vr)?;
+    fn write(&mut self, e: &'static Entry<ModelValues>, value: Value) -> Result<SetOutcome, String> {
         let mut outcome = SetOutcome::Ok;
         let value = match value {
             // An input outside its declared range (a command above 1, a negative
@@ -230,7 +224,7 @@ impl Aerobot {
                 let lo = e.min.unwrap_or(f64::NEG_INFINITY);
                 let hi = e.max.unwrap_or(f64::INFINITY);
                 let c = x.clamp(lo, hi);
-                let bit = index().get(vr).map_or(0, |row| 1u128 << row);
+                let bit = TABLE.row(e.value_reference).map_or(0, |row| 1u128 << row);
                 if c != x && self.clamped & bit == 0 {
                     outcome = SetOutcome::Clamped(format!(
                         "{} = {x:?} is outside {lo:?}..{hi:?}: clamped to {c:?} (reported once until a value \
@@ -361,9 +355,8 @@ impl Fmi2Model for Aerobot {
     }
 
     fn release_process_caches() {
-        let designs = std::mem::take(&mut *DESIGNS.lock().unwrap_or_else(|e| e.into_inner()));
-        drop(designs);
-        INDEX.release();
+        DESIGNS.release();
+        TABLE.release();
         aerobot_physics::shape::store::release_cache();
     }
 
@@ -387,41 +380,7 @@ impl Fmi2Model for Aerobot {
         &self.design.variables
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
-        self.read(vr)?.into_real(vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<SetOutcome, String> {
-        self.write(vr, Value::Real(value))
-    }
-
-    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        self.read(vr)?.into_integer(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) -> Result<SetOutcome, String> {
-        self.write(vr, Value::Integer(value))
-    }
-
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
-        self.read(vr)?.into_boolean(vr)
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<SetOutcome, String> {
-        self.write(vr, Value::Boolean(value))
-    }
-
-    fn get_string(&mut self, vr: u32) -> Result<&str, String> {
-        let e = self.entry(vr)?;
-        match e.access {
-            model_description::Access::String { get, .. } => Ok(get(&self.state.values)),
-            _ => Err(format!("vr {vr} ({}): not a String", e.name)),
-        }
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str) -> Result<SetOutcome, String> {
-        self.write(vr, Value::String(value.to_string()))
-    }
+    fmi2::table_get_set!();
 
     fn setup_experiment(&mut self, exp: &Experiment, _log: &mut Logger<'_>) -> Result<(), String> {
         self.state.start_time = exp.start_time;

@@ -21,18 +21,14 @@ use std::sync::Arc;
 use controller_physics::{Controller, Values};
 use controller_variables as table;
 use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetOutcome, Step, StepOutcome};
-use model_description::{Causality, Entry, LogCategory, Value, Variable, VrIndex};
+use fmi2::{Table, TableModel};
+use model_description::{Causality, Entry, LogCategory, Value, Variable};
 use serde::{Deserialize, Serialize};
 
-/// The variable table's value-reference index and the variables with the GUID, built once
-/// per process and released on unload (fmi2's `release_process_caches`).
-static INDEX: ProcessCache<VrIndex> = ProcessCache::new();
+/// The variable table, and the variables with the GUID, built once per process and
+/// released on unload (fmi2's `release_process_caches`).
+static TABLE: Table<Values> = Table::new(table::table);
 static DESIGN: ProcessCache<(Vec<Variable>, String)> = ProcessCache::new();
-
-fn index() -> Arc<VrIndex> {
-    // The table's value references are unique (controller-variables' tests, check_table).
-    INDEX.get_or_init(|| VrIndex::new(table::table()).expect("unique value references"))
-}
 
 fn design() -> Arc<(Vec<Variable>, String)> {
     DESIGN.get_or_init(|| (table::variables(&Values::default()), table::guid()))
@@ -55,27 +51,33 @@ pub struct ControllerFmu {
     design: Arc<(Vec<Variable>, String)>,
 }
 
-impl ControllerFmu {
-    fn entry(&self, vr: u32) -> Result<&'static Entry<Values>, String> {
-        index().get(vr).map(|row| &table::table()[row]).ok_or_else(|| format!("unknown value reference {vr}"))
+impl TableModel for ControllerFmu {
+    type Values = Values;
+
+    fn table() -> &'static Table<Values> {
+        &TABLE
     }
 
-    fn read(&mut self, vr: u32) -> Result<Value, String> {
-        let e = self.entry(vr)?;
+    fn values(&self) -> &Values {
+        &self.state.values
+    }
+
+    fn prepare_read(&mut self, e: &'static Entry<Values>) -> Result<(), String> {
         if e.causality == Causality::Output && self.state.fresh_inputs {
             let s = &mut self.state;
             s.values.outputs = s.law.evaluate(&s.values.params, s.t, &s.values.inputs)?;
         }
-        Ok(e.get(&self.state.values))
+        Ok(())
     }
 
-    fn write(&mut self, vr: u32, value: Value) -> Result<SetOutcome, String> {
-        let e = self.entry(vr)?;
+    fn write(&mut self, e: &'static Entry<Values>, value: Value) -> Result<SetOutcome, String> {
         e.set(&mut self.state.values, &value)?;
         self.state.fresh_inputs = true;
         Ok(SetOutcome::Ok)
     }
+}
 
+impl ControllerFmu {
     fn fresh() -> ControllerState {
         ControllerState { values: Values::default(), law: Controller::new(), t: 0.0, fresh_inputs: true }
     }
@@ -93,7 +95,7 @@ impl Fmi2Model for ControllerFmu {
     }
 
     fn release_process_caches() {
-        INDEX.release();
+        TABLE.release();
         DESIGN.release();
     }
 
@@ -105,17 +107,7 @@ impl Fmi2Model for ControllerFmu {
         &self.design.0
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
-        self.read(vr)?.into_real(vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<SetOutcome, String> {
-        self.write(vr, Value::Real(value))
-    }
-
-    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        self.read(vr)?.into_integer(vr)
-    }
+    fmi2::table_get_set!();
 
     fn setup_experiment(&mut self, exp: &Experiment, _log: &mut Logger<'_>) -> Result<(), String> {
         self.state.t = exp.start_time;
@@ -180,21 +172,29 @@ mod tests {
         }
     }
 
+    fn vr(name: &str) -> u32 {
+        table::entry(name).unwrap().value_reference
+    }
+
+    /// A fresh instance with the inputs z, dP_SP and z_target set.
+    fn with_inputs(z: f64, dp_sp: f64, z_target: f64) -> ControllerFmu {
+        let mut c = ControllerFmu { state: ControllerFmu::fresh(), design: design() };
+        for (name, x) in [("z", z), ("dP_SP", dp_sp), ("z_target", z_target)] {
+            c.set_real(vr(name), x).unwrap();
+        }
+        c
+    }
+
     #[test]
     fn non_finite_input_is_refused_by_name() {
         let mut c = ControllerFmu { state: ControllerFmu::fresh(), design: design() };
-        let vr = table::entry("z").unwrap().value_reference;
-        let e = c.set_real(vr, f64::NAN).unwrap_err();
+        let e = c.set_real(vr("z"), f64::NAN).unwrap_err();
         assert!(e.starts_with("z = NaN"), "{e}");
     }
 
     #[test]
     fn after_a_step_the_committed_commands_are_read() {
-        let mut c = ControllerFmu { state: ControllerFmu::fresh(), design: design() };
-        let vr = |n| table::entry(n).unwrap().value_reference;
-        c.set_real(vr("z"), 900.0).unwrap();
-        c.set_real(vr("dP_SP"), 1000.0).unwrap();
-        c.set_real(vr("z_target"), 1000.0).unwrap();
+        let mut c = with_inputs(900.0, 1000.0, 1000.0);
         let before = c.get_real(vr("vent_cmd")).unwrap();
         let s = &mut c.state;
         let o = s.law.update(&s.values.params, 0.0, &s.values.inputs).unwrap();
@@ -207,11 +207,7 @@ mod tests {
 
     #[test]
     fn outputs_follow_the_inputs_before_the_first_step() {
-        let mut c = ControllerFmu { state: ControllerFmu::fresh(), design: design() };
-        let vr = |n| table::entry(n).unwrap().value_reference;
-        c.set_real(vr("z"), 500.0).unwrap();
-        c.set_real(vr("dP_SP"), 1000.0).unwrap();
-        c.set_real(vr("z_target"), 1000.0).unwrap();
+        let mut c = with_inputs(500.0, 1000.0, 1000.0);
         assert_eq!(c.get_real(vr("vent_cmd")).unwrap(), 1.0);
         assert_eq!(c.get_real(vr("pump_cmd")).unwrap(), 0.0);
     }

@@ -18,16 +18,17 @@
 //!   the ground and raises `below_ground`, logged once when it rises (warning level, the
 //!   call's status stays fmi2OK: docs/environment-fmu.md, "Altitudes").
 
-use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::path::Path;
+use std::sync::Arc;
 
 use aerobot_physics::Planet;
 use environment_physics::{EnvError, Environment};
 use environment_variables::{
     self as table, EnvValues, Outputs, Position, Preset, LOG_EVENTS, MODEL_LOG_CATEGORIES,
 };
-use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetOutcome, Step, StepOutcome};
-use model_description::{Causality, Entry, LogCategory, Value, Variable, VrIndex};
+use fmi2::{DesignCache, Experiment, Fmi2Model, InstantiateContext, Logger, SetOutcome, Step, StepOutcome};
+use fmi2::{Table, TableModel};
+use model_description::{Causality, Entry, LogCategory, Value, Variable};
 
 /// The preset file `fmu-build` puts into the FMU's resources.
 pub const PRESET_FILE: &str = "preset.toml";
@@ -50,29 +51,17 @@ struct Design {
     guid: String,
 }
 
-/// The design points computed so far, by resources directory (released on unload).
-static DESIGNS: Mutex<Vec<(Option<PathBuf>, Arc<Design>)>> = Mutex::new(Vec::new());
-/// The variable table's value-reference index (released on unload).
-static INDEX: ProcessCache<VrIndex> = ProcessCache::new();
+/// The design points computed so far, by resources directory, and the variable table
+/// (released on unload).
+static DESIGNS: DesignCache<Design> = DesignCache::new();
+static TABLE: Table<EnvValues> = Table::new(table::table);
 
 fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
-    let key = resources.map(Path::to_path_buf);
-    // push and the unload's take are the only mutations, so a lock poisoned by a panic
-    // elsewhere is still usable.
-    let mut designs = DESIGNS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, d)) = designs.iter().find(|(k, _)| *k == key) {
-        return Ok(Arc::clone(d));
-    }
-    let preset = start_values(resources)?;
-    let md = table::description(&preset);
-    let d = Arc::new(Design { defaults: preset.values, variables: md.variables, guid: md.guid });
-    designs.push((key, Arc::clone(&d)));
-    Ok(d)
-}
-
-fn index() -> Arc<VrIndex> {
-    // The table's value references are unique (environment-variables' tests, check_table).
-    INDEX.get_or_init(|| VrIndex::new(table::table()).expect("unique value references"))
+    DESIGNS.get(resources, |resources| {
+        let preset = start_values(resources)?;
+        let md = table::description(&preset);
+        Ok(Design { defaults: preset.values, variables: md.variables, guid: md.guid })
+    })
 }
 
 /// A saved FMU state: every value, the start time, and where the outputs were last
@@ -94,15 +83,9 @@ pub struct EnvironmentFmu {
     /// The environment built from the parameters (and the longitude of `local_solar_time0`);
     /// dropped when a parameter is set.
     env: Option<Environment>,
-    /// `get_string` hands out a borrowed string: the last one read.
-    string: String,
 }
 
 impl EnvironmentFmu {
-    fn entry(&self, vr: u32) -> Result<&'static Entry<EnvValues>, String> {
-        index().get(vr).map(|row| &table::table()[row]).ok_or_else(|| format!("unknown value reference {vr}"))
-    }
-
     /// The environment for the current parameters. `local_solar_time0` holds at `lon0`:
     /// the input `lon` at initialization (until it ends, the current input `lon`).
     fn environment(&mut self) -> Result<&Environment, String> {
@@ -139,19 +122,29 @@ impl EnvironmentFmu {
             );
         }
     }
+}
 
-    fn read(&mut self, vr: u32) -> Result<Value, String> {
-        let e = self.entry(vr)?;
+impl TableModel for EnvironmentFmu {
+    type Values = EnvValues;
+
+    fn table() -> &'static Table<EnvValues> {
+        &TABLE
+    }
+
+    fn values(&self) -> &EnvValues {
+        &self.state.values
+    }
+
+    fn prepare_read(&mut self, e: &'static Entry<EnvValues>) -> Result<(), String> {
         // In initialization mode the outputs are those of the start time.
         if e.causality == Causality::Output && !self.state.initialized {
             self.evaluate(self.state.start_time)
                 .map_err(|m| format!("the outputs at the start cannot be computed: {m}"))?;
         }
-        Ok(e.get(&self.state.values))
+        Ok(())
     }
 
-    fn write(&mut self, vr: u32, value: Value) -> Result<SetOutcome, String> {
-        let e = self.entry(vr)?;
+    fn write(&mut self, e: &'static Entry<EnvValues>, value: Value) -> Result<SetOutcome, String> {
         e.set(&mut self.state.values, &value)?;
         // Before initialization ends the input lon is where local_solar_time0 holds.
         if e.causality == Causality::Parameter || !self.state.initialized {
@@ -169,9 +162,8 @@ impl Fmi2Model for EnvironmentFmu {
     }
 
     fn release_process_caches() {
-        let designs = std::mem::take(&mut *DESIGNS.lock().unwrap_or_else(|e| e.into_inner()));
-        drop(designs);
-        INDEX.release();
+        DESIGNS.release();
+        TABLE.release();
     }
 
     fn log_categories() -> &'static [LogCategory] {
@@ -180,51 +172,14 @@ impl Fmi2Model for EnvironmentFmu {
 
     fn instantiate(ctx: &InstantiateContext<'_>, _log: &mut Logger<'_>) -> Result<Self, String> {
         let design = design(ctx.resources.as_deref())?;
-        Ok(EnvironmentFmu {
-            state: EnvState::new(&design.defaults),
-            design,
-            env: None,
-            string: String::new(),
-        })
+        Ok(EnvironmentFmu { state: EnvState::new(&design.defaults), design, env: None })
     }
 
     fn variables(&self) -> &[Variable] {
         &self.design.variables
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, String> {
-        self.read(vr)?.into_real(vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<SetOutcome, String> {
-        self.write(vr, Value::Real(value))
-    }
-
-    fn get_integer(&mut self, vr: u32) -> Result<i32, String> {
-        self.read(vr)?.into_integer(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) -> Result<SetOutcome, String> {
-        self.write(vr, Value::Integer(value))
-    }
-
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, String> {
-        self.read(vr)?.into_boolean(vr)
-    }
-
-    fn get_string(&mut self, vr: u32) -> Result<&str, String> {
-        match self.read(vr)? {
-            Value::String(s) => {
-                self.string = s;
-                Ok(&self.string)
-            }
-            other => Err(format!("vr {vr}: not a String: {other:?}")),
-        }
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str) -> Result<SetOutcome, String> {
-        self.write(vr, Value::String(value.to_string()))
-    }
+    fmi2::table_get_set!();
 
     fn setup_experiment(&mut self, exp: &Experiment, _log: &mut Logger<'_>) -> Result<(), String> {
         self.state.start_time = exp.start_time;
