@@ -6,12 +6,51 @@
 //! real!(input  VR, "name", field.path, "unit", _, [min?, max?], "description")
 //! real!(output VR, "name", field.path, "unit", _, "description")
 //! boolean!(param | output VR, "name", field.path, "description")
+//! integer!(output VR, "name", field.path, [min?, max?], "description")
 //! enumeration!(param VR, "name", field.path, TYPE_NAME, from_i32, "description")
+//! enumeration!(output VR, "name", field.path, TYPE_NAME, "description")
+//! string!(param VR, "name", field.path, set_checked, "description")
 //! ```
 //!
 //! The `[min, max]` bounds are optional on every kind (either side may be empty). The
 //! value struct's type is not named: the accessors' closures take it from the table's
 //! declared element type (`Entry<Values>`), so a row can only reach fields of that struct.
+
+/// The [`crate::Entry`] every declaration macro writes: the variable at `field.path` of the
+/// table's value struct, with its kinds, unit, range and accessor.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __entry {
+    ($vr:literal, $name:literal, $($f:ident).+, $caus:ident, $var:ident, $unit:expr, $disp:expr,
+     $min:expr, $max:expr, $desc:expr, $access:expr) => {
+        $crate::Entry {
+            name: $name,
+            value_reference: $vr,
+            causality: $crate::Causality::$caus,
+            variability: $crate::Variability::$var,
+            initial: None,
+            unit: $unit,
+            display_unit: $disp,
+            min: $min,
+            max: $max,
+            description: $desc,
+            path: stringify!($($f).+),
+            access: $access,
+        }
+    };
+}
+
+/// The optional bound of a declaration: `Some` of the expression as f64, `None` if empty.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __bound {
+    () => {
+        None
+    };
+    ($x:expr) => {
+        Some($x as f64)
+    };
+}
 
 /// A Real variable (see the module docs for the forms).
 #[macro_export]
@@ -22,28 +61,11 @@ macro_rules! real {
     (@disp $s:literal) => {
         Some($s)
     };
-    (@bound) => {
-        None
-    };
-    (@bound $x:expr) => {
-        Some($x as f64)
-    };
     (@entry $vr:literal, $name:literal, $($f:ident).+, $unit:literal, $disp:tt,
      [$($min:expr)?, $($max:expr)?], $desc:expr, $caus:ident, $var:ident, $set:expr) => {
-        $crate::Entry {
-            name: $name,
-            value_reference: $vr,
-            causality: $crate::Causality::$caus,
-            variability: $crate::Variability::$var,
-            initial: None,
-            unit: Some($unit),
-            display_unit: $crate::real!(@disp $disp),
-            min: $crate::real!(@bound $($min)?),
-            max: $crate::real!(@bound $($max)?),
-            description: $desc,
-            path: stringify!($($f).+),
-            access: $crate::Access::Real { get: |v| v.$($f).+, set: $set },
-        }
+        $crate::__entry!($vr, $name, $($f).+, $caus, $var, Some($unit), $crate::real!(@disp $disp),
+                         $crate::__bound!($($min)?), $crate::__bound!($($max)?), $desc,
+                         $crate::Access::Real { get: |v| v.$($f).+, set: $set })
     };
     (param $vr:literal, $name:literal, $($f:ident).+, $unit:literal, $disp:tt,
      [$($min:expr)?, $($max:expr)?], $desc:expr) => {
@@ -75,20 +97,8 @@ macro_rules! real {
 #[macro_export]
 macro_rules! boolean {
     (@entry $vr:literal, $name:literal, $($f:ident).+, $desc:expr, $caus:ident, $var:ident, $set:expr) => {
-        $crate::Entry {
-            name: $name,
-            value_reference: $vr,
-            causality: $crate::Causality::$caus,
-            variability: $crate::Variability::$var,
-            initial: None,
-            unit: None,
-            display_unit: None,
-            min: None,
-            max: None,
-            description: $desc,
-            path: stringify!($($f).+),
-            access: $crate::Access::Boolean { get: |v| v.$($f).+, set: $set },
-        }
+        $crate::__entry!($vr, $name, $($f).+, $caus, $var, None, None, None, None, $desc,
+                         $crate::Access::Boolean { get: |v| v.$($f).+, set: $set })
     };
     (param $vr:literal, $name:literal, $($f:ident).+, $desc:expr) => {
         $crate::boolean!(@entry $vr, $name, $($f).+, $desc, Parameter, Fixed, Some(|v, x| v.$($f).+ = x))
@@ -103,20 +113,8 @@ macro_rules! boolean {
 #[macro_export]
 macro_rules! enumeration {
     (@entry $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $desc:expr, $caus:ident, $var:ident, $set:expr) => {
-        $crate::Entry {
-            name: $name,
-            value_reference: $vr,
-            causality: $crate::Causality::$caus,
-            variability: $crate::Variability::$var,
-            initial: None,
-            unit: None,
-            display_unit: None,
-            min: None,
-            max: None,
-            description: $desc,
-            path: stringify!($($f).+),
-            access: $crate::Access::Enumeration { type_name: $ty, get: |v| v.$($f).+ as i32, set: $set },
-        }
+        $crate::__entry!($vr, $name, $($f).+, $caus, $var, None, None, None, None, $desc,
+                         $crate::Access::Enumeration { type_name: $ty, get: |v| v.$($f).+ as i32, set: $set })
     };
     (param $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $from:path, $desc:expr) => {
         $crate::enumeration!(@entry $vr, $name, $($f).+, $ty, $desc, Parameter, Fixed, Some(|v, x| {
@@ -126,6 +124,27 @@ macro_rules! enumeration {
     };
     (output $vr:literal, $name:literal, $($f:ident).+, $ty:expr, $desc:expr) => {
         $crate::enumeration!(@entry $vr, $name, $($f).+, $ty, $desc, Output, Discrete, None)
+    };
+}
+
+/// An Integer output (a field of an integer-like type, read `as i32`), with an optional
+/// declared range (see the module docs).
+#[macro_export]
+macro_rules! integer {
+    (output $vr:literal, $name:literal, $($f:ident).+, [$($min:expr)?, $($max:expr)?], $desc:expr) => {
+        $crate::__entry!($vr, $name, $($f).+, Output, Discrete, None, None,
+                         $crate::__bound!($($min)?), $crate::__bound!($($max)?), $desc,
+                         $crate::Access::Integer { get: |v| v.$($f).+ as i32, set: None })
+    };
+}
+
+/// A String parameter (a `String` field): `$set` checks a value and stores it, or refuses it
+/// with a message naming it (see the module docs).
+#[macro_export]
+macro_rules! string {
+    (param $vr:literal, $name:literal, $($f:ident).+, $set:expr, $desc:expr) => {
+        $crate::__entry!($vr, $name, $($f).+, Parameter, Fixed, None, None, None, None, $desc,
+                         $crate::Access::String { get: |v| v.$($f).+.as_str(), set: Some($set) })
     };
 }
 

@@ -3,6 +3,11 @@
 
 use crate::{Feedthrough, Unit, Variable};
 
+/// The `author` of every FMU of this repository.
+pub const AUTHOR: &str = "aerobot FMU project";
+/// What `generationTool` says; the version is the workspace's.
+pub const GENERATION_TOOL: &str = concat!("aerobot fmu-build ", env!("CARGO_PKG_VERSION"));
+
 /// An item of an enumeration type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EnumItem {
@@ -83,6 +88,63 @@ pub struct ModelDescription {
     pub variables: Vec<Variable>,
     /// Which inputs each output depends on directly (`ModelStructure/Outputs`).
     pub feedthrough: Feedthrough,
+}
+
+impl ModelDescription {
+    /// The model description of `variables` for the model `model_identifier` (also its
+    /// name): this repository's author, version and generation tool, the units the
+    /// variables use, the layer's log categories, a default experiment of `stop_time` in
+    /// `step_size` steps with `tolerance`; no enumerations, no direct feedthrough, no GUID
+    /// (the `with_*` methods set the rest).
+    pub fn new(
+        model_identifier: &'static str,
+        description: impl Into<String>,
+        variables: Vec<Variable>,
+        (stop_time, step_size, tolerance): (f64, f64, f64),
+    ) -> Self {
+        // A unit outside the catalogue is refused by each table's check_table test.
+        let units = crate::units_used(&variables).unwrap_or_default();
+        Self {
+            model_name: model_identifier,
+            model_identifier,
+            description: description.into(),
+            author: AUTHOR,
+            version: env!("CARGO_PKG_VERSION"),
+            generation_tool: GENERATION_TOOL,
+            guid: String::new(),
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time, tolerance, step_size },
+            log_categories: with_layer_log_categories(&[]),
+            units,
+            enumerations: Vec::new(),
+            variables,
+            feedthrough: Feedthrough::None,
+        }
+    }
+
+    /// The layer's log categories followed by the model's own.
+    pub fn with_log_categories(mut self, model: &[LogCategory]) -> Self {
+        self.log_categories = with_layer_log_categories(model);
+        self
+    }
+
+    pub fn with_enumerations(mut self, enumerations: Vec<EnumerationType>) -> Self {
+        self.enumerations = enumerations;
+        self
+    }
+
+    pub fn with_feedthrough(mut self, feedthrough: Feedthrough) -> Self {
+        self.feedthrough = feedthrough;
+        self
+    }
+
+    /// The GUID of everything else: the SHA-256 of the XML written with an empty GUID
+    /// ([`guid_from_bytes`]), so a binary computing it from the start values it loaded and
+    /// the XML agree exactly when the GUIDs match.
+    pub fn with_guid(mut self) -> Self {
+        self.guid = String::new();
+        self.guid = guid_from_bytes(crate::xml::to_xml(&self).as_bytes());
+        self
+    }
 }
 
 /// A GUID in the `{8-4-4-4-12}` form, from the SHA-256 of `bytes` (the first 16 bytes of

@@ -11,11 +11,8 @@
 //! block; no other variable is renumbered.
 
 use aerobot_physics::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ShapeRegime, ThermalInit};
-use model_description::{boolean, enumeration, real};
-use model_description::{
-    Access, Causality, DefaultExperiment, Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription,
-    Value, Variability,
-};
+use model_description::{boolean, enumeration, real, string};
+use model_description::{Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription, Value};
 
 pub use aerobot_physics::preset::{ExperimentOverride, Preset};
 
@@ -26,8 +23,7 @@ pub const ENVIRONMENT_TYPE: &str = "Environment";
 pub const THERMAL_INIT_TYPE: &str = "ThermalInit";
 pub const SHAPE_REGIME_TYPE: &str = "ShapeRegime";
 
-/// What `generationTool` says; the version is the workspace's.
-pub const GENERATION_TOOL: &str = concat!("aerobot fmu-build ", env!("CARGO_PKG_VERSION"));
+pub use model_description::GENERATION_TOOL;
 
 /// The default experiment of the standalone FMU: the Nevada prototype released at the
 /// launch elevation with its Flight 2 free lift climbs to float in well under an hour;
@@ -128,20 +124,8 @@ static TABLE: [Entry<ModelValues>; 118] = [
     // --- parameters: the built-in environment (docs/environment.md, "Parameters") ------
     enumeration!(param 104, "environment", params.environment, ENVIRONMENT_TYPE, environment_from_i32,
         "Source of the sun, flux and wind inputs: builtin (the physical environment at the aerobot's own time and position, evaluated in every right-hand side) or inputs (the FMU inputs, e.g. from an environment FMU)"),
-    Entry {
-        name: "start_utc",
-        value_reference: 105,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "UTC date and time at time 0, ISO 8601 (Earth, built-in environment; Flight 2: 2022-07-16T12:45:00Z, sunrise at Black Rock)",
-        path: "params.start_utc",
-        access: Access::String { get: |v: &ModelValues| &v.params.start_utc, set: Some(set_start_utc) },
-    },
+    string!(param 105, "start_utc", params.start_utc, set_start_utc,
+        "UTC date and time at time 0, ISO 8601 (Earth, built-in environment; Flight 2: 2022-07-16T12:45:00Z, sunrise at Black Rock)"),
     real!(param 106, "local_solar_time0", params.local_solar_time0, "h", _, [0.0, 24.0],
         "Local solar time at lon0 at time 0 (Venus, built-in environment; 18 h = local sunset, the paper's entry)"),
     real!(param 107, "ground_albedo", params.ground_albedo, "1", _, [0.0, 1.0],
@@ -431,35 +415,12 @@ J. Aircraft 2025";
 /// The aerobot's model description with start values (and tolerance) from `values`, the
 /// standard default experiment, and the GUID of [`guid`].
 pub fn description(values: &ModelValues) -> ModelDescription {
-    let mut md = description_without_guid(values);
-    md.guid = model_description::guid_from_bytes(model_description::xml::to_xml(&md).as_bytes());
-    md
-}
-
-fn description_without_guid(values: &ModelValues) -> ModelDescription {
-    let variables = variables(values);
-    // Every unit of the table is in the catalogue (checked by check_table in the tests).
-    let units = model_description::units_used(&variables).unwrap_or_default();
-    ModelDescription {
-        model_name: "aerobot",
-        model_identifier: "aerobot",
-        description: MODEL_DESCRIPTION_TEXT.to_string(),
-        author: "aerobot FMU project",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: GENERATION_TOOL,
-        guid: String::new(),
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: DEFAULT_STOP_TIME,
-            tolerance: values.params.rtol,
-            step_size: DEFAULT_STEP_SIZE,
-        },
-        log_categories: log_categories(),
-        units,
-        enumerations: enumerations(),
-        variables,
-        feedthrough: FEEDTHROUGH,
-    }
+    let experiment = (DEFAULT_STOP_TIME, DEFAULT_STEP_SIZE, values.params.rtol);
+    ModelDescription::new("aerobot", MODEL_DESCRIPTION_TEXT, variables(values), experiment)
+        .with_log_categories(MODEL_LOG_CATEGORIES)
+        .with_enumerations(enumerations())
+        .with_feedthrough(FEEDTHROUGH)
+        .with_guid()
 }
 
 /// The FMU's GUID for these values: the SHA-256 of the generated modelDescription.xml

@@ -7,13 +7,10 @@
 //! Value references: inputs 1-99, parameters 100-199, outputs 200-299.
 
 use controller_physics::Values;
-use model_description::real;
-use model_description::{
-    Access, Causality, DefaultExperiment, Entry, Feedthrough, LogCategory, ModelDescription, Variability,
-};
+use model_description::{integer, real};
+use model_description::{Entry, Feedthrough, LogCategory, ModelDescription};
 
-/// What `generationTool` says; the version is the workspace's.
-pub const GENERATION_TOOL: &str = concat!("aerobot fmu-build ", env!("CARGO_PKG_VERSION"));
+pub use model_description::GENERATION_TOOL;
 
 // One line per variable (`model_description::declare`): value reference, name, field path
 // in [`Values`], unit, display unit (`_` for none), [min, max], description.
@@ -45,20 +42,7 @@ static TABLE: [Entry<Values>; 15] = [
         "Pump command for the aerobot's input pump_cmd, 0..1 (sinks the aerobot)"),
     real!(output 201, "vent_cmd", outputs.vent_cmd, "1", "%", [0.0, 1.0],
         "Vent command for the aerobot's input vent_cmd, 0..1 (raises the aerobot)"),
-    Entry {
-        name: "mode",
-        value_reference: 202,
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: None,
-        unit: None,
-        display_unit: None,
-        min: Some(0.0),
-        max: Some(2.0),
-        description: "What the controller does: 0 hold, 1 vent, 2 pump",
-        path: "outputs.mode",
-        access: Access::Integer { get: |v: &Values| v.outputs.mode as i32, set: None },
-    },
+    integer!(output 202, "mode", outputs.mode, [0.0, 2.0], "What the controller does: 0 hold, 1 vent, 2 pump"),
     real!(output 203, "z_rate", outputs.rate, "m/s", _, [,],
         "Estimated vertical rate of the aerobot (finite difference of z between steps, filtered with rate_time_constant)"),
     real!(output 204, "predicted_error", outputs.predicted_error, "m", _, [,],
@@ -99,32 +83,17 @@ pub const DEFAULT_STEP_SIZE: f64 = 1.0;
 /// The controller's model description with the start values of `values` and the GUID
 /// (SHA-256 of the XML written with an empty GUID).
 pub fn description(values: &Values) -> ModelDescription {
-    let variables = variables(values);
-    let units = model_description::units_used(&variables).unwrap_or_default();
-    let mut md = ModelDescription {
-        model_name: "controller",
-        model_identifier: MODEL_IDENTIFIER,
-        description: "Altitude hold for the variable-altitude aerobot: vents to go up, pumps to go down, \
-with a deadband, hysteresis, a rate lead and the SP gauge limits (docs/controller.md)"
-            .to_string(),
-        author: "aerobot FMU project",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: GENERATION_TOOL,
-        guid: String::new(),
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: DEFAULT_STOP_TIME,
-            tolerance: 1e-6,
-            step_size: DEFAULT_STEP_SIZE,
-        },
-        log_categories: log_categories(),
-        units,
-        enumerations: Vec::new(),
-        variables,
-        feedthrough: FEEDTHROUGH,
-    };
-    md.guid = model_description::guid_from_bytes(model_description::xml::to_xml(&md).as_bytes());
-    md
+    const TEXT: &str = "Altitude hold for the variable-altitude aerobot: vents to go up, pumps to go \
+down, with a deadband, hysteresis, a rate lead and the SP gauge limits (docs/controller.md)";
+    ModelDescription::new(
+        MODEL_IDENTIFIER,
+        TEXT,
+        variables(values),
+        (DEFAULT_STOP_TIME, DEFAULT_STEP_SIZE, 1e-6),
+    )
+    .with_log_categories(MODEL_LOG_CATEGORIES)
+    .with_feedthrough(FEEDTHROUGH)
+    .with_guid()
 }
 
 /// The GUID of the controller FMU (its start values are the built-in defaults).
@@ -135,6 +104,7 @@ pub fn guid() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use model_description::Causality;
 
     #[test]
     fn table_is_consistent() {

@@ -17,14 +17,10 @@
 
 use aerobot_variables::{planet_from_i32, PLANET_TYPE};
 use environment_physics::{Params, Sample};
-use model_description::{boolean, real};
-use model_description::{
-    Access, Causality, DefaultExperiment, Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription,
-    Value, Variability,
-};
+use model_description::{boolean, enumeration, real, string};
+use model_description::{Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription, Value};
 
-/// What `generationTool` says; the version is the workspace's.
-pub const GENERATION_TOOL: &str = concat!("aerobot fmu-build ", env!("CARGO_PKG_VERSION"));
+pub use model_description::GENERATION_TOOL;
 
 /// The default experiment: one Earth day (the Nevada diurnal cycle), a sample a minute.
 pub const DEFAULT_STOP_TIME: f64 = 86_400.0;
@@ -138,46 +134,12 @@ static TABLE: [Entry<EnvValues>; 38] = [
     real!(input 3, "lon", inputs.lon, "deg", _,
         "Longitude of the aerobot, east positive: the aerobot's output lon"),
     // --- parameters (docs/environment.md, "Parameters") ----------------------------
-    Entry {
-        name: "planet",
-        value_reference: 100,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "Planet: Earth (NOAA sun, clear sky, US 1976 atmosphere) or Venus (VIRA, cloud-level diffuse fluxes, super-rotating wind)",
-        path: "params.planet",
-        access: Access::Enumeration {
-            type_name: PLANET_TYPE,
-            get: |v: &EnvValues| v.params.planet as i32,
-            set: Some(|v: &mut EnvValues, x: i32| {
-                v.params.planet = planet_from_i32(x)?;
-                Ok(())
-            }),
-        },
-    },
+    enumeration!(param 100, "planet", params.planet, PLANET_TYPE, planet_from_i32,
+        "Planet: Earth (NOAA sun, clear sky, US 1976 atmosphere) or Venus (VIRA, cloud-level diffuse fluxes, super-rotating wind)"),
     real!(param 101, "T_offset", params.t_offset, "K", _,
         "Temperature offset added to the built-in atmosphere (paper Table 1 uses +20 K for Nevada)"),
-    Entry {
-        name: "start_utc",
-        value_reference: 102,
-        causality: Causality::Parameter,
-        variability: Variability::Fixed,
-        initial: None,
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: "UTC date and time at time 0, ISO 8601 (e.g. 2022-07-16T12:45:00Z, sunrise at Black Rock on Flight 2); used on Earth",
-        path: "params.start_utc",
-        access: Access::String {
-            get: |v: &EnvValues| v.params.start_utc.as_str(),
-            set: Some(set_start_utc),
-        },
-    },
+    string!(param 102, "start_utc", params.start_utc, set_start_utc,
+        "UTC date and time at time 0, ISO 8601 (e.g. 2022-07-16T12:45:00Z, sunrise at Black Rock on Flight 2); used on Earth"),
     real!(param 103, "local_solar_time0", params.local_solar_time0, "h", _,
         "Local solar time at the input lon at time 0 (0-24 h; 18 h = local sunset); used on Venus"),
     real!(param 104, "z_ground", params.z_ground, "m", "km",
@@ -297,35 +259,16 @@ pub fn description(preset: &Preset) -> ModelDescription {
     for v in variables.iter_mut().filter(|v| v.name == "z") {
         (v.min, v.max) = (Some(z_min), Some(z_max));
     }
-    // Every unit of the table is in the catalogue (checked by check_table in the tests).
-    let units = model_description::units_used(&variables).unwrap_or_default();
     let mut description = MODEL_DESCRIPTION_TEXT.to_string();
     if !preset.name.is_empty() {
         description = format!("{description} -- {}", preset.name);
     }
-    let mut md = ModelDescription {
-        model_name: "environment",
-        model_identifier: "environment",
-        description,
-        author: "aerobot FMU project",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: GENERATION_TOOL,
-        guid: String::new(),
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: DEFAULT_STOP_TIME,
-            // Nothing is integrated: the outputs are exact functions of time and inputs.
-            tolerance: 1e-6,
-            step_size: DEFAULT_STEP_SIZE,
-        },
-        log_categories: log_categories(),
-        units,
-        enumerations: enumerations(),
-        variables,
-        feedthrough: FEEDTHROUGH,
-    };
-    md.guid = model_description::guid_from_bytes(model_description::xml::to_xml(&md).as_bytes());
-    md
+    // Nothing is integrated (tolerance 1e-6): the outputs are exact functions of time and inputs.
+    ModelDescription::new("environment", description, variables, (DEFAULT_STOP_TIME, DEFAULT_STEP_SIZE, 1e-6))
+        .with_log_categories(MODEL_LOG_CATEGORIES)
+        .with_enumerations(enumerations())
+        .with_feedthrough(FEEDTHROUGH)
+        .with_guid()
 }
 
 /// The Nevada preset (the FMU's built-in defaults): Flight 2.
@@ -410,6 +353,7 @@ pub fn parse_preset(text: &str) -> Result<Preset, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use model_description::Causality;
 
     #[test]
     fn table_is_consistent_and_complete() {
