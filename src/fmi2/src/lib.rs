@@ -83,13 +83,14 @@ macro_rules! export_fmi2 {
 
 /// The one list of the exported functions, each with its C signature (the types of
 /// `crate::ffi`) and the generic implementation in `instance` it forwards to, in the order
-/// of `fmi2Functions.h`. `(names)` expands to the array of their names, `(export)` to the
-/// functions themselves.
+/// of `fmi2Functions.h`; `values` and `status` rows name only the value argument of the
+/// get/set and the status families. `(names)` expands to the array of their names,
+/// `(export)` to the functions themselves.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_functions {
     ($mode:ident) => {
-        $crate::__fmi2_expand! { $mode
+        $crate::__fmi2_rows! { $mode []
             fmi2GetTypesPlatform() -> *const fmi2Char = types_platform;
             fmi2GetVersion() -> *const fmi2Char = version;
             fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize,
@@ -105,22 +106,14 @@ macro_rules! __fmi2_functions {
             fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status = exit_initialization_mode;
             fmi2Terminate(c: fmi2Component) -> fmi2Status = terminate;
             fmi2Reset(c: fmi2Component) -> fmi2Status = reset;
-            fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *mut fmi2Real) -> fmi2Status = get_real;
-            fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *mut fmi2Integer) -> fmi2Status = get_integer;
-            fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *mut fmi2Boolean) -> fmi2Status = get_boolean;
-            fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *mut fmi2String) -> fmi2Status = get_string;
-            fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *const fmi2Real) -> fmi2Status = set_real;
-            fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *const fmi2Integer) -> fmi2Status = set_integer;
-            fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *const fmi2Boolean) -> fmi2Status = set_boolean;
-            fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize,
-                value: *const fmi2String) -> fmi2Status = set_string;
+            values fmi2GetReal(*mut fmi2Real) = get_real;
+            values fmi2GetInteger(*mut fmi2Integer) = get_integer;
+            values fmi2GetBoolean(*mut fmi2Boolean) = get_boolean;
+            values fmi2GetString(*mut fmi2String) = get_string;
+            values fmi2SetReal(*const fmi2Real) = set_real;
+            values fmi2SetInteger(*const fmi2Integer) = set_integer;
+            values fmi2SetBoolean(*const fmi2Boolean) = set_boolean;
+            values fmi2SetString(*const fmi2String) = set_string;
             fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status = get_fmu_state;
             fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status = set_fmu_state;
             fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status = free_fmu_state;
@@ -144,17 +137,34 @@ macro_rules! __fmi2_functions {
                 communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean)
                 -> fmi2Status = do_step;
             fmi2CancelStep(c: fmi2Component) -> fmi2Status = cancel_step;
-            fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status
-                = get_status;
-            fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status
-                = get_real_status;
-            fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer)
-                -> fmi2Status = get_integer_status;
-            fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean)
-                -> fmi2Status = get_boolean_status;
-            fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String)
-                -> fmi2Status = get_string_status;
+            status fmi2GetStatus(fmi2Status) = get_status;
+            status fmi2GetRealStatus(fmi2Real) = get_real_status;
+            status fmi2GetIntegerStatus(fmi2Integer) = get_integer_status;
+            status fmi2GetBooleanStatus(fmi2Boolean) = get_boolean_status;
+            status fmi2GetStringStatus(fmi2String) = get_string_status;
         }
+    };
+}
+
+/// Turns the rows of [`__fmi2_functions`] into full signatures, then expands them.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_rows {
+    ($mode:ident [$($done:tt)*]) => {
+        $crate::__fmi2_expand! { $mode $($done)* }
+    };
+    ($mode:ident [$($done:tt)*] values $name:ident($t:ty) = $imp:ident; $($rest:tt)*) => {
+        $crate::__fmi2_rows! { $mode [$($done)*
+            $name(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: $t) -> fmi2Status = $imp;
+        ] $($rest)* }
+    };
+    ($mode:ident [$($done:tt)*] status $name:ident($t:ty) = $imp:ident; $($rest:tt)*) => {
+        $crate::__fmi2_rows! { $mode [$($done)*
+            $name(c: fmi2Component, s: fmi2StatusKind, value: *mut $t) -> fmi2Status = $imp;
+        ] $($rest)* }
+    };
+    ($mode:ident [$($done:tt)*] $name:ident $args:tt -> $ret:ty = $imp:ident; $($rest:tt)*) => {
+        $crate::__fmi2_rows! { $mode [$($done)* $name $args -> $ret = $imp;] $($rest)* }
     };
 }
 

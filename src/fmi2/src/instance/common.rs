@@ -319,20 +319,22 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
     )
 }
 
-/// [`call`] for a function that takes only the handle and ends fmi2OK (fmi2Warning after a
-/// logged warning): traced by its name.
+/// [`call`] for a function that takes only the handle, traced by its name: the model's
+/// `run`, then `after` on the instance; fmi2OK, or fmi2Warning after a logged warning.
 ///
 /// # Safety
 /// `c` NULL or a live handle of this model.
 unsafe fn transition<M: Fmi2Model>(
     c: fmi2Component,
     func: Func,
-    f: impl FnOnce(&Env, &mut Inner<M>) -> Result<(), String>,
+    run: fn(&mut M, &mut Logger<'_>) -> Result<(), String>,
+    after: impl FnOnce(&mut Inner<M>),
 ) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the caller's contract).
     let inst = unsafe { instance_ref::<M>(c) };
     call::<M>(inst, func, format_args!("{}", func.name()), |env, inner| {
-        f(env, inner)?;
+        run(&mut inner.model, &mut Logger::new(env, &mut inner.log))?;
+        after(inner);
         Ok(warned_status(&inner.log))
     })
 }
@@ -343,8 +345,12 @@ unsafe fn transition<M: Fmi2Model>(
 /// `c` NULL or a live handle of this model.
 pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    unsafe {
-        transition::<M>(c, Func::EnterInitializationMode, |env, inner| {
+    let inst = unsafe { instance_ref::<M>(c) };
+    call::<M>(
+        inst,
+        Func::EnterInitializationMode,
+        format_args!("fmi2EnterInitializationMode"),
+        |env, inner| {
             if !inner.lay.setup_done {
                 // The standard requires fmi2SetupExperiment first; importers that skip it
                 // get the defaults (start 0, no tolerance, no stop time).
@@ -356,9 +362,9 @@ pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2S
             }
             inner.model.enter_initialization_mode(&mut Logger::new(env, &mut inner.log))?;
             inner.lay.state = State::InitializationMode;
-            Ok(())
-        })
-    }
+            Ok(warned_status(&inner.log))
+        },
+    )
 }
 
 /// `fmi2ExitInitializationMode`.
@@ -366,16 +372,13 @@ pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2S
 /// # Safety
 /// `c` NULL or a live handle of this model.
 pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    unsafe {
-        transition::<M>(c, Func::ExitInitializationMode, |env, inner| {
-            inner.model.exit_initialization_mode(&mut Logger::new(env, &mut inner.log))?;
-            inner.lay.state = State::StepComplete;
-            inner.lay.last_successful_time = inner.lay.time;
-            inner.lay.terminated = false;
-            Ok(())
-        })
-    }
+    let after = |inner: &mut Inner<M>| {
+        inner.lay.state = State::StepComplete;
+        inner.lay.last_successful_time = inner.lay.time;
+        inner.lay.terminated = false;
+    };
+    // SAFETY: the function's contract.
+    unsafe { transition::<M>(c, Func::ExitInitializationMode, M::exit_initialization_mode, after) }
 }
 
 /// `fmi2Terminate`.
@@ -383,14 +386,9 @@ pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2St
 /// # Safety
 /// `c` NULL or a live handle of this model.
 pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    unsafe {
-        transition::<M>(c, Func::Terminate, |env, inner| {
-            inner.model.terminate(&mut Logger::new(env, &mut inner.log))?;
-            inner.lay.state = State::Terminated;
-            Ok(())
-        })
-    }
+    let after = |inner: &mut Inner<M>| inner.lay.state = State::Terminated;
+    // SAFETY: the function's contract.
+    unsafe { transition::<M>(c, Func::Terminate, M::terminate, after) }
 }
 
 /// `fmi2Reset`: back to the instantiated state with every variable at its start value.
@@ -398,13 +396,10 @@ pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// `c` NULL or a live handle of this model.
 pub unsafe fn reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: `c` is NULL or a live handle of this model (the function's contract).
-    unsafe {
-        transition::<M>(c, Func::Reset, |env, inner| {
-            inner.model.reset(&mut Logger::new(env, &mut inner.log))?;
-            inner.lay = Layer::initial();
-            inner.strings.clear();
-            Ok(())
-        })
-    }
+    let after = |inner: &mut Inner<M>| {
+        inner.lay = Layer::initial();
+        inner.strings.clear();
+    };
+    // SAFETY: the function's contract.
+    unsafe { transition::<M>(c, Func::Reset, M::reset, after) }
 }
