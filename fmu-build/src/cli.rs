@@ -144,7 +144,15 @@ fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
     files.iter().map(|f| read_text(f)).collect()
 }
 
-/// Packages one preset with these `extra/` files (the reference results of a default
+/// A preset file's text, the folder its documents are relative to, and its name in
+/// messages.
+pub struct PresetText<'a> {
+    pub text: &'a str,
+    pub dir: &'a Path,
+    pub source: &'a str,
+}
+
+/// Packages one preset file with these `extra/` files (the reference results of a default
 /// build, or none); prints and returns what was written.
 pub fn package_preset(
     preset: &Path,
@@ -155,20 +163,19 @@ pub fn package_preset(
 ) -> Result<String, String> {
     let text = read_text(preset)?;
     let dir = preset.parent().unwrap_or(Path::new("."));
-    package_preset_text(&text, dir, &preset.display().to_string(), binaries, out, sections, extra)
+    let preset = PresetText { text: &text, dir, source: &preset.display().to_string() };
+    package_preset_text(&preset, binaries, out, sections, extra)
 }
 
-/// Packages the preset `text` (its documents relative to `dir`, `source` naming it in
-/// messages); prints and returns what was written.
+/// Packages the preset `p`; prints and returns what was written.
 pub fn package_preset_text(
-    text: &str,
-    dir: &Path,
-    source: &str,
+    p: &PresetText,
     binaries: &BTreeMap<String, Vec<u8>>,
     out: &Path,
     sections: &[String],
     extra: BTreeMap<String, Vec<u8>>,
 ) -> Result<String, String> {
+    let PresetText { text, dir, source } = *p;
     // The model documentation, then the design point's own documents (its sizing).
     let parsed = aerobot_variables::parse_preset(text).map_err(|e| format!("{source}: {e}"))?;
     // The site's environment as the FMU builds it at initialization (either source: with
@@ -256,8 +263,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
                     build_platforms(&root, &target, &o, package, crate_name)
                 })?;
                 crate::ssp::write_default_systems(&root, &target, &|text, dir, source, out| {
-                    package_preset_text(text, dir, source, &binaries, out, &sections, BTreeMap::new())
-                        .map(|_| ())
+                    let preset = PresetText { text, dir, source };
+                    package_preset_text(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
                 })?;
             }
         }

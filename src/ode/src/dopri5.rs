@@ -82,6 +82,16 @@ pub(crate) fn eval<const N: usize, E>(
 }
 
 impl<const N: usize> Dopri5<N> {
+    /// Makes `(y, t)` the accepted point after a step of width `h` from `prev`, whose
+    /// dense coefficients the step has written.
+    #[inline(always)]
+    pub(crate) fn accept(&mut self, prev: ([f64; N], f64), (y, t): ([f64; N], f64), h: f64) {
+        (self.y_prev, self.t_prev) = prev;
+        (self.y, self.t) = (y, t);
+        self.h_dense = h;
+        self.n_accept += 1;
+    }
+
     /// Integrator at `(t0, y0)` with Hairer's default options and the given tolerances.
     pub fn new(t0: f64, y0: [f64; N], rtol: f64, atol: [f64; N]) -> Self {
         Self::with_options(t0, y0, Options::new(rtol, atol))
@@ -444,14 +454,9 @@ impl<const N: usize> Dopri5<N> {
                     // See "Deviation from dopri5.f" in the crate docs.
                     h_new = h_new.max(h_proposed).min(o.h_max);
                 }
-                self.y_prev = self.y;
-                self.t_prev = t;
-                self.y = y1;
-                self.t = t_new;
+                self.accept((self.y, t), (y1, t_new), h);
                 self.k1 = k7;
-                self.h_dense = h;
                 self.h = h_new;
-                self.n_accept += 1;
                 return Ok(StepInfo { t_prev: t, t: t_new, h, err, rejected, reached_t_max: clipped });
             }
             // Rejected: shrink (no PI memory) and retry; the accepted state is untouched.

@@ -94,13 +94,8 @@ impl<const N: usize> Dopri5<N> {
             self.dense[2][i] = 0.0;
             self.dense[3][i] = 0.0;
         }
-        self.y_prev = y;
-        self.t_prev = t;
-        self.y = y1;
-        self.t = t_end;
-        self.h_dense = h;
+        self.accept((y, t), (y1, t_end), h);
         self.fsal_valid = false;
-        self.n_accept += 1;
         Ok(Some(StepInfo { t_prev: t, t: t_end, h, err, rejected: 0, reached_t_max: true }))
     }
 }

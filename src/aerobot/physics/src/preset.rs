@@ -198,13 +198,15 @@ mod tests {
         let e =
             Preset::from_toml("[preset.default_experiment]\nstop_time = 10.0\nalpha_zp = 0.1\n").unwrap_err();
         assert!(e.contains("`alpha_zp` is a [params] key") && e.contains("header missing"), "{e}");
-        // A misspelt key: the closest known one.
-        let e = Preset::from_toml("[params]\nalpha_zpp = 0.1\n").unwrap_err();
-        assert!(e.contains("did you mean `alpha_zp`?"), "{e}");
-        let e = Preset::from_toml("[params]\nz_groud = 1300.0\n").unwrap_err();
-        assert!(e.contains("did you mean `z_ground`?"), "{e}");
-        let e = Preset::from_toml("[inputs]\npump_cmdd = 1.0\n").unwrap_err();
-        assert!(e.contains("did you mean `pump_cmd`?"), "{e}");
+        // A misspelt key: the closest known one (a site key too).
+        for (text, meant) in [
+            ("[params]\nalpha_zpp = 0.1\n", "alpha_zp"),
+            ("[params]\nz_groud = 1300.0\n", "z_ground"),
+            ("[inputs]\npump_cmdd = 1.0\n", "pump_cmd"),
+        ] {
+            let e = Preset::from_toml(text).unwrap_err();
+            assert!(e.contains(&format!("did you mean `{meant}`?")), "{e}");
+        }
         // Nothing close: no guess.
         let e = Preset::from_toml("[params]\nqqqqqq = 1.0\n").unwrap_err();
         assert!(!e.contains("did you mean") && !e.contains("header missing"), "{e}");

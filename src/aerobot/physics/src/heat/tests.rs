@@ -196,22 +196,23 @@ fn interior_exchanges_sum_to_zero_without_exterior() {
     assert!((total + emitted).abs() < 1e-9 * emitted, "{total} vs -{emitted}");
 }
 
+/// The default input with the films neither absorbing nor emitting: convection only.
+fn without_radiation() -> HeatInput {
+    let mut h = input();
+    (h.alpha_zp, h.eps_zp, h.eps_sp) = (0.0, 0.0, 0.0);
+    h
+}
+
 #[test]
 fn everything_off_means_no_heat() {
-    let mut h = input();
-    h.alpha_zp = 0.0;
-    h.eps_zp = 0.0;
-    h.eps_sp = 0.0;
+    let mut h = without_radiation();
     h.convection_scale = 0.0;
     assert_eq!(heat_flows(&h).q, [0.0; 6]);
 }
 
 #[test]
 fn convection_drives_toward_air_temperature() {
-    let mut h = input();
-    h.alpha_zp = 0.0;
-    h.eps_zp = 0.0;
-    h.eps_sp = 0.0;
+    let mut h = without_radiation();
     h.t = [300.0; 6];
     h.atm.t = 290.0;
     let f = heat_flows(&h);

@@ -48,34 +48,25 @@ pub fn validate_params(p: &Params) -> Result<(), ModelError> {
 /// (in the external atmosphere mode) non-positive pressure or temperature are errors.
 pub fn validate_inputs(i: &Inputs, p: &Params) -> Result<(Inputs, InputWarnings), ModelError> {
     let bad = |name, value, requirement| Err(ModelError::InvalidInput { name, value, requirement });
+    // (name, value, an irradiance)
     let fields = [
-        ("pump_cmd", i.pump_cmd),
-        ("vent_cmd", i.vent_cmd),
-        ("E_solar_direct", i.e_solar_direct),
-        ("E_solar_up", i.e_solar_up),
-        ("E_solar_down", i.e_solar_down),
-        ("E_ir_up", i.e_ir_up),
-        ("E_ir_down", i.e_ir_down),
-        ("sun_zenith", i.sun_zenith),
-        ("wind_east", i.wind_east),
-        ("wind_north", i.wind_north),
-        ("wind_up", i.wind_up),
+        ("pump_cmd", i.pump_cmd, false),
+        ("vent_cmd", i.vent_cmd, false),
+        ("E_solar_direct", i.e_solar_direct, true),
+        ("E_solar_up", i.e_solar_up, true),
+        ("E_solar_down", i.e_solar_down, true),
+        ("E_ir_up", i.e_ir_up, true),
+        ("E_ir_down", i.e_ir_down, true),
+        ("sun_zenith", i.sun_zenith, false),
+        ("wind_east", i.wind_east, false),
+        ("wind_north", i.wind_north, false),
+        ("wind_up", i.wind_up, false),
     ];
-    for (name, v) in fields {
-        if !v.is_finite() {
-            return bad(name, v, "must be finite");
-        }
+    if let Some(&(name, v, _)) = fields.iter().find(|f| !f.1.is_finite()) {
+        return bad(name, v, "must be finite");
     }
-    for (name, v) in [
-        ("E_solar_direct", i.e_solar_direct),
-        ("E_solar_up", i.e_solar_up),
-        ("E_solar_down", i.e_solar_down),
-        ("E_ir_up", i.e_ir_up),
-        ("E_ir_down", i.e_ir_down),
-    ] {
-        if v < 0.0 {
-            return bad(name, v, "an irradiance must be >= 0");
-        }
+    if let Some(&(name, v, _)) = fields.iter().find(|f| f.2 && f.1 < 0.0) {
+        return bad(name, v, "an irradiance must be >= 0");
     }
     if p.external_atmosphere {
         for (name, v) in [("P_atm_in", i.p_atm_in), ("T_atm_in", i.t_atm_in)] {

@@ -521,22 +521,20 @@ fn preset_round_trip() {
 
 #[test]
 fn preset_errors_name_the_key_or_variable() {
-    let err = aerobot::load_preset("[params]\nr_spp = 1.0\n").unwrap_err();
-    assert!(err.contains("r_spp"), "{err}");
-    let err = aerobot::load_preset("[inputs]\nwind = 1.0\n").unwrap_err();
-    assert!(err.contains("wind"), "{err}");
-    let err = aerobot::load_preset("[paramz]\n").unwrap_err();
-    assert!(err.contains("paramz"), "{err}");
-    let err = aerobot::load_preset("[params]\nplanet = \"mars\"\n").unwrap_err();
-    assert!(err.contains("mars"), "{err}");
-    let err = aerobot::load_preset("[params]\nm_payload = -1.0\n").unwrap_err();
-    assert!(err.contains("m_payload = -1.0"), "{err}");
-    let err = aerobot::load_preset("[params]\nr_sp = nan\n").unwrap_err();
-    assert!(err.contains("R_SP = NaN") && err.contains("params.r_sp"), "{err}");
-    let err = aerobot::load_preset("[preset.default_experiment]\nstop_time = -5.0\n").unwrap_err();
-    assert!(err.contains("stop_time"), "{err}");
-    let err = aerobot::load_preset("[params]\nr_sp = \"big\"\n").unwrap_err();
-    assert!(err.contains("r_sp") || err.contains("big"), "{err}");
+    // (preset, what its error must name)
+    for (text, named) in [
+        ("[params]\nr_spp = 1.0\n", &["r_spp"][..]),
+        ("[inputs]\nwind = 1.0\n", &["wind"]),
+        ("[paramz]\n", &["paramz"]),
+        ("[params]\nplanet = \"mars\"\n", &["mars"]),
+        ("[params]\nm_payload = -1.0\n", &["m_payload = -1.0"]),
+        ("[params]\nr_sp = nan\n", &["R_SP = NaN", "params.r_sp"]),
+        ("[preset.default_experiment]\nstop_time = -5.0\n", &["stop_time"]),
+        ("[params]\nr_sp = \"big\"\n", &["r_sp", "big"]),
+    ] {
+        let err = aerobot::load_preset(text).unwrap_err();
+        assert!(named.iter().all(|n| err.contains(n)), "{text:?}: {err}");
+    }
     // An empty preset is the defaults.
     assert_eq!(aerobot::load_preset("").unwrap(), ModelValues::default());
 }
