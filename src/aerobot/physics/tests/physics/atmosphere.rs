@@ -103,19 +103,23 @@ fn us1976_range_and_errors() {
 // Paper Table 1 (Earth US 1976 + 20 K; Venus VIRA)
 // ------------------------------------------------------------------------------------
 
-/// Table 1, Earth columns: altitude km ASL, density kg/m3, temperature C (T_offset = +20 K).
-const TABLE1_EARTH: [[f64; 3]; 10] = [
-    [0.0, 1.15, 35.0],
-    [1.1, 1.03, 27.9],
-    [2.2, 0.92, 20.7],
-    [3.3, 0.82, 13.6],
-    [4.5, 0.72, 5.8],
-    [5.7, 0.63, -2.1],
-    [7.0, 0.54, -10.5],
-    [8.2, 0.47, -18.3],
-    [9.4, 0.41, -26.1],
-    [10.8, 0.34, -35.2],
-];
+/// Paper Table 1 (data/table1.csv): the rows of `planet`, as altitude km, density kg/m3 and
+/// temperature C (Earth with T_offset = +20 K).
+fn table1(planet: &str) -> Vec<[f64; 3]> {
+    include_str!("data/table1.csv")
+        .lines()
+        .filter(|l| l.starts_with(&format!("{planet},")))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
+
+#[test]
+fn table1_has_every_row() {
+    assert_eq!((table1("earth").len(), table1("venus").len()), (10, 11));
+}
 
 /// Table 1's Earth altitudes behave as geopotential heights: evaluated there, every
 /// density and temperature matches the table to its rounding (temperatures exactly
@@ -123,7 +127,7 @@ const TABLE1_EARTH: [[f64; 3]; 10] = [
 #[test]
 fn table1_earth_at_geopotential_heights() {
     let atm = Atmosphere::Earth { t_offset: 20.0 };
-    for [h_km, rho, t_c] in TABLE1_EARTH {
+    for [h_km, rho, t_c] in table1("earth") {
         let s = atm.at(EARTH.geometric(h_km * 1e3)).unwrap();
         assert_close(&format!("rho({h_km})"), s.rho, rho, 0.005);
         assert_close(&format!("T({h_km})"), s.t - 273.15, t_c, 0.0501);
@@ -136,7 +140,7 @@ fn table1_earth_at_geopotential_heights() {
 #[test]
 fn table1_earth_at_geometric_altitudes() {
     let atm = Atmosphere::Earth { t_offset: 20.0 };
-    for [z_km, rho, t_c] in TABLE1_EARTH {
+    for [z_km, rho, t_c] in table1("earth") {
         let s = atm.at(z_km * 1e3).unwrap();
         let std = us1976(z_km * 1e3).unwrap();
         assert_eq!(s.p, std.p, "offset must leave pressure standard");
@@ -147,25 +151,10 @@ fn table1_earth_at_geometric_altitudes() {
     }
 }
 
-/// Table 1, Venus columns: altitude km, density kg/m3, temperature C.
-const TABLE1_VENUS: [[f64; 3]; 11] = [
-    [52.0, 1.28, 60.2],
-    [53.0, 1.15, 49.9],
-    [54.0, 1.03, 39.7],
-    [55.0, 0.92, 29.2],
-    [56.0, 0.82, 18.7],
-    [57.0, 0.72, 9.4],
-    [58.0, 0.63, 2.1],
-    [59.0, 0.54, -4.4],
-    [60.0, 0.47, -10.4],
-    [61.0, 0.41, -14.5],
-    [62.0, 0.34, -18.7],
-];
-
 #[test]
 fn table1_venus() {
     let atm = Atmosphere::Venus { t_offset: 0.0 };
-    for [z_km, rho, t_c] in TABLE1_VENUS {
+    for [z_km, rho, t_c] in table1("venus") {
         let s = atm.at(z_km * 1e3).unwrap();
         assert_eq!(s, vira(z_km * 1e3).unwrap());
         assert_close(&format!("T({z_km})"), s.t - 273.15, t_c, 0.0501);
