@@ -24,8 +24,6 @@ pub mod uri;
 
 pub use cache::{DesignCache, ProcessCache};
 pub use log::{Logger, LAYER_LOG_CATEGORIES};
-/// The name `docs/architecture.md` uses for the trait.
-pub use model::Fmi2Model as Model;
 pub use model::{Experiment, Fmi2Model, InstantiateContext, SetOutcome, Step, StepOutcome};
 pub use model_description;
 pub use table::{Table, TableModel};
