@@ -28,7 +28,7 @@ pub struct ShapeDesign {
 
 impl ShapeDesign {
     /// The Nevada subscale prototype (docs/requirements.md section 4 defaults;
-    /// presets/nevada.toml, checked by tests/presets.rs).
+    /// presets/nevada.toml, checked by tests/shape/presets.rs).
     pub fn nevada() -> Self {
         Self {
             r_sp: 1.25,
@@ -43,7 +43,7 @@ impl ShapeDesign {
     }
 
     /// The Venus preset's design (presets/venus.toml; checked against it by
-    /// tests/presets.rs): the Nevada prototype scaled by 2.5, docs/venus-sizing.md.
+    /// tests/shape/presets.rs): the Nevada prototype scaled by 2.5, docs/venus-sizing.md.
     pub fn venus() -> Self {
         let nevada = Self::nevada();
         // the scale 2.5 is exact in binary: 3.125, 6.25 and 3.125 m

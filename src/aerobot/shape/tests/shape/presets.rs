@@ -4,8 +4,8 @@ use aerobot_shape::ShapeDesign;
 
 /// The shape design of a preset file's `[params]`.
 fn preset_design(name: &str) -> ShapeDesign {
-    let path = format!("{}/../../../presets/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let path = testkit::preset_path(name).display().to_string();
+    let text = testkit::preset_text(name);
     let doc: toml::Table = text.parse().unwrap_or_else(|e| panic!("{path}: {e}"));
     let params = doc["params"].as_table().expect("a [params] table");
     let get = |key: &str| {
