@@ -156,7 +156,10 @@ impl fmt::Display for StepReport {
         let began = [
             (self.sp_overpressure_began, "SP gauge pressure above dP_SP_max"),
             (self.zp_overpressure_began, "ZP superpressure above dP_ZP_max"),
-            (self.pump_stalled_began, "the pump stalled: it works against 90 % of its shut-off head dP_pump_shutoff"),
+            (
+                self.pump_stalled_began,
+                "the pump stalled: it works against 90 % of its shut-off head dP_pump_shutoff",
+            ),
             (self.zp_exhausted_began, "the ZP's helium is exhausted: the pump starves"),
             (self.sunrise, "sunrise at the aerobot"),
             (self.sunset, "sunset at the aerobot"),
