@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use aerobot_physics::ModelValues;
-use aerobot_variables::{parse_preset, preset_description, variables};
+use aerobot_variables::{
+    encode_start_values, parse_preset, preset_description, variables, START_VALUES_FILE,
+};
 use model_description::Causality;
 
 use crate::docs::{index_html, start_text, DesignPoint};
@@ -48,8 +50,8 @@ pub fn model_doc_files(root: &Path) -> Vec<PathBuf> {
 
 /// The FMU for one preset: modelDescription.xml from the variable table with the
 /// preset's values as start values, documentation/index.html, resources/preset.toml
-/// (the preset verbatim: the binary loads it at instantiation), and the libraries (by FMI
-/// platform folder).
+/// (the preset verbatim, for people), resources/start-values.bin (its values, which the
+/// binary loads at instantiation), and the libraries (by FMI platform folder).
 pub fn contents(
     preset_text: &str,
     binaries: BTreeMap<String, Vec<u8>>,
@@ -85,7 +87,10 @@ pub fn contents(
         model_description: md,
         binaries,
         documentation: BTreeMap::from([("index.html".to_string(), html.into_bytes())]),
-        resources: BTreeMap::from([("preset.toml".to_string(), preset_text.as_bytes().to_vec())]),
+        resources: BTreeMap::from([
+            ("preset.toml".to_string(), preset_text.as_bytes().to_vec()),
+            (START_VALUES_FILE.to_string(), encode_start_values(&preset.values)),
+        ]),
         extra: BTreeMap::new(),
     })
 }

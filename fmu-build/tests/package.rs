@@ -65,10 +65,13 @@ fn archive_has_the_fmi_layout() {
             "binaries/linux64/aerobot.so",
             "documentation/index.html",
             "modelDescription.xml",
-            "resources/preset.toml"
+            "resources/preset.toml",
+            "resources/start-values.bin"
         ]
     );
     assert_eq!(files["resources/preset.toml"], read_preset("nevada.toml").as_bytes());
+    let baked = aerobot::decode_start_values(&files["resources/start-values.bin"]).unwrap();
+    assert_eq!(baked, aerobot::load_preset(&read_preset("nevada.toml")).unwrap());
     assert_eq!(files["binaries/linux64/aerobot.so"], fake_library());
 
     // The XML is the one the binary will reproduce from the preset: same GUID.

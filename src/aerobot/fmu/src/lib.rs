@@ -28,8 +28,11 @@ use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetO
 use model_description::{Causality, Entry, LogCategory, Value, Variable, VrIndex};
 use serde::{Deserialize, Serialize};
 
-/// The preset file `fmu-build` puts into the FMU's resources.
+/// The preset file `fmu-build` puts into the FMU's resources, for people to read; the
+/// binary reads the same values from [`START_VALUES_FILE`].
 pub const PRESET_FILE: &str = "preset.toml";
+
+pub use aerobot_variables::START_VALUES_FILE;
 
 /// The preset's shape table (over its design range) that `fmu-build` bakes into the FMU's
 /// resources (docs/model-shape.md, "Baked table").
@@ -53,15 +56,15 @@ fn preload_table(resources: Option<&Path>) -> String {
     }
 }
 
-/// The start values of an instance: the preset in `resources`, or the built-in defaults
-/// when the FMU has no preset (or the importer gave no resource location).
+/// The start values of an instance: the preset's, baked in `resources`, or the built-in
+/// defaults when the FMU has none (or the importer gave no resource location).
 pub fn start_values(resources: Option<&Path>) -> Result<ModelValues, String> {
-    let Some(file) = resources.map(|r| r.join(PRESET_FILE)).filter(|f| f.is_file()) else {
+    let Some(file) = resources.map(|r| r.join(START_VALUES_FILE)).filter(|f| f.is_file()) else {
         return Ok(ModelValues::default());
     };
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("cannot read the design-point preset {}: {e}", file.display()))?;
-    table::load_preset(&text).map_err(|e| format!("{}: {e}", file.display()))
+    let bytes = std::fs::read(&file)
+        .map_err(|e| format!("cannot read the design point's start values {}: {e}", file.display()))?;
+    table::decode_start_values(&bytes).map_err(|e| format!("{}: {e}", file.display()))
 }
 
 /// What an FMU's design point gives every instance: the start values, the variables with
