@@ -29,7 +29,7 @@ toolchain is missing is left out with a warning (linux64 then falls back to a ho
 options:
   --preset FILE    package this design-point preset (TOML) instead of the defaults
   --out FILE       where to write it (default <target>/fmu/aerobot-<preset name>.fmu)
-  --skip-cargo     do not run cargo; package the release libraries already built
+  --skip-cargo     do not run cargo; package the dist-profile libraries already built
   --lib PATH       package only this shared library, for this host's platform
                    (implies --skip-cargo)
   --all-platforms  fail unless every platform is built with its baseline toolchain (CI)
@@ -305,7 +305,7 @@ fn build_platforms(
     let mut binaries = BTreeMap::new();
     for p in PLATFORMS {
         let built = if o.skip_cargo {
-            let path = target.join(p.triple).join("release").join(p.cargo_file_name(crate_name));
+            let path = p.built_library(target, crate_name);
             if path.is_file() {
                 Ok(path)
             } else {

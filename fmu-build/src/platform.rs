@@ -2,7 +2,7 @@
 //! in each binary before it is packaged. Generic over the cdylib: nothing here knows which
 //! model it builds (the caller gives the cargo package and the library's file stem).
 //!
-//! - `linux64`: `cargo zigbuild --target x86_64-unknown-linux-gnu.2.17`, i.e. linked by zig
+//! - `linux64`: `cargo-zigbuild rustc --target x86_64-unknown-linux-gnu.2.17`, i.e. linked by zig
 //!   against glibc 2.17 stubs, so the library loads on any glibc >= 2.17 (RHEL 7 and later).
 //!   The check reads the ELF's version-needed table and fails on a newer `GLIBC_` version.
 //! - `win64`: `x86_64-pc-windows-gnu`, linked by Debian's mingw-w64. The Windows standard
@@ -15,6 +15,29 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// The cargo profile of the shipped libraries (the workspace's Cargo.toml: fat LTO, one
+/// codegen unit, stripped), so that the FMU an importer extracts at every run is small.
+pub const PROFILE: &str = "dist";
+
+/// The cargo arguments that build `package`'s cdylib alone for `triple` in [`PROFILE`]
+/// (after `cargo` or `cargo-zigbuild`): `rustc --crate-type cdylib`, because cargo does
+/// not run LTO for a library that is also an `rlib` (the crates' tests link the rlib).
+fn cdylib_args<'a>(package: &'a str, triple: &'a str) -> [&'a str; 11] {
+    [
+        "rustc",
+        "--profile",
+        PROFILE,
+        "--locked",
+        "-p",
+        package,
+        "--lib",
+        "--crate-type",
+        "cdylib",
+        "--target",
+        triple,
+    ]
+}
 
 /// The glibc baseline of the linux64 binary (the `.2.17` suffix of the zigbuild target).
 pub const GLIBC_BASELINE: (u32, u32) = (2, 17);
@@ -41,6 +64,11 @@ impl Platform {
             "win64" => format!("{crate_name}.dll"),
             _ => format!("lib{crate_name}.so"),
         }
+    }
+
+    /// Where the cross build in [`PROFILE`] leaves the cdylib of `crate_name`.
+    pub fn built_library(&self, target: &Path, crate_name: &str) -> PathBuf {
+        target.join(self.triple).join(PROFILE).join(self.cargo_file_name(crate_name))
     }
 }
 
@@ -100,7 +128,7 @@ fn host_cargo() -> std::ffi::OsString {
 }
 
 /// Builds the cdylib of cargo package `package` (library crate `crate_name`) for a
-/// platform, in release, with the workspace's lock file; returns the library's path.
+/// platform, in the `dist` profile, with the workspace's lock file; returns the library's path.
 pub fn build(
     root: &Path,
     target: &Path,
@@ -135,16 +163,17 @@ fn build_linux64(root: &Path, target: &Path, package: &str, crate_name: &str) ->
     }
     let (maj, min) = GLIBC_BASELINE;
     let triple = format!("{}.{maj}.{min}", LINUX64.triple);
-    println!("fmu-build: linux64: cargo zigbuild --release --locked -p {package} --target {triple}");
+    let args = cdylib_args(package, &triple);
+    println!("fmu-build: linux64: cargo-zigbuild {}", args.join(" "));
     run(
         Command::new(zigbuild)
-            .args(["zigbuild", "--release", "--locked", "-p", package, "--target", &triple])
+            .args(args)
             .env("CARGO", host_cargo())
             .env("PATH", path_with_venv(root))
             .current_dir(root),
         "cargo zigbuild (linux64)",
     )?;
-    Ok(target.join(LINUX64.triple).join("release").join(LINUX64.cargo_file_name(crate_name)))
+    Ok(LINUX64.built_library(target, crate_name))
 }
 
 /// The sysroot of a rustc, if it runs.
@@ -173,21 +202,24 @@ fn build_win64(root: &Path, target: &Path, package: &str, crate_name: &str) -> R
         .map(|s| s.join("lib/rustlib/src/rust/library/Cargo.lock"))
         .filter(|l| l.is_file());
     if host_has_std {
-        println!("fmu-build: win64: cargo build --release --locked -p {package} --target {}", WIN64.triple);
+        println!("fmu-build: win64: cargo {}", cdylib_args(package, WIN64.triple).join(" "));
         cmd = Command::new(host_cargo());
-        cmd.args(["build", "--release", "--locked", "-p", package, "--target", WIN64.triple]);
+        cmd.args(cdylib_args(package, WIN64.triple));
     } else if debian_src.is_some() && Path::new(DEBIAN_CARGO).is_file() {
         // 2. Debian's rustc-web with the standard library compiled from its rust-web-src.
         // -Zbuild-std is unstable; RUSTC_BOOTSTRAP lets this released compiler accept it
         // (the library source is that compiler's own, so the two always match).
         println!(
-            "fmu-build: win64: {DEBIAN_CARGO} build --release --locked -p {package} --target {} \
-             -Zbuild-std=std,panic_unwind (Debian rustc-web, std from rust-web-src)",
-            WIN64.triple
+            "fmu-build: win64: {DEBIAN_CARGO} {} -Zbuild-std=std,panic_unwind \
+             -Zbuild-std-features=panic-unwind (Debian rustc-web, std from rust-web-src)",
+            cdylib_args(package, WIN64.triple).join(" ")
         );
         cmd = Command::new(DEBIAN_CARGO);
-        cmd.args(["build", "--release", "--locked", "-p", package, "--target", WIN64.triple])
+        cmd.args(cdylib_args(package, WIN64.triple))
             .arg("-Zbuild-std=std,panic_unwind")
+            // Without `backtrace`: a panic message, caught at the FMI boundary, needs no
+            // DWARF symbolizer (a fifth of the DLL).
+            .arg("-Zbuild-std-features=panic-unwind")
             .env("RUSTC", DEBIAN_RUSTC)
             .env("RUSTC_BOOTSTRAP", "1")
             .env_remove("RUSTC_WRAPPER")
@@ -206,7 +238,7 @@ fn build_win64(root: &Path, target: &Path, package: &str, crate_name: &str) -> R
         .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS", "-C link-arg=-Wl,--no-insert-timestamp")
         .current_dir(root);
     run(&mut cmd, "cargo build (win64)")?;
-    Ok(target.join(WIN64.triple).join("release").join(WIN64.cargo_file_name(crate_name)))
+    Ok(WIN64.built_library(target, crate_name))
 }
 
 // --- checks -------------------------------------------------------------------------------
