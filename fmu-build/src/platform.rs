@@ -164,15 +164,22 @@ fn build_linux64(root: &Path, target: &Path, package: &str, crate_name: &str) ->
     let (maj, min) = GLIBC_BASELINE;
     let triple = format!("{}.{maj}.{min}", LINUX64.triple);
     let args = cdylib_args(package, &triple);
-    println!("fmu-build: linux64: cargo-zigbuild {}", args.join(" "));
-    run(
-        Command::new(zigbuild)
-            .args(args)
-            .env("CARGO", host_cargo())
-            .env("PATH", path_with_venv(root))
-            .current_dir(root),
-        "cargo zigbuild (linux64)",
-    )?;
+    let mut cmd = Command::new(zigbuild);
+    cmd.args(args).env("PATH", path_with_venv(root)).current_dir(root);
+    if debian_std_source() {
+        // The standard library from source, as for win64: without the backtrace
+        // symbolizer and built for size, a fifth of the library.
+        println!(
+            "fmu-build: linux64: cargo-zigbuild {} {} (Debian rustc-web)",
+            args.join(" "),
+            BUILD_STD.join(" ")
+        );
+        debian_build_std(&mut cmd).env("CARGO", DEBIAN_CARGO);
+    } else {
+        println!("fmu-build: linux64: cargo-zigbuild {}", args.join(" "));
+        cmd.env("CARGO", host_cargo());
+    }
+    run(&mut cmd, "cargo zigbuild (linux64)")?;
     Ok(LINUX64.built_library(target, crate_name))
 }
 
@@ -187,6 +194,28 @@ const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
 const DEBIAN_CARGO: &str = "/usr/bin/cargo";
 const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 
+/// Whether Debian's rustc-web, its cargo and its standard library's source are installed.
+fn debian_std_source() -> bool {
+    sysroot(Path::new(DEBIAN_RUSTC))
+        .is_some_and(|s| s.join("lib/rustlib/src/rust/library/Cargo.lock").is_file())
+        && Path::new(DEBIAN_CARGO).is_file()
+}
+
+/// The standard library from source, without the `backtrace` feature: a panic message,
+/// caught at the FMI boundary, needs no DWARF symbolizer (a fifth of the library).
+const BUILD_STD: [&str; 2] = ["-Zbuild-std=std,panic_unwind", "-Zbuild-std-features=panic-unwind"];
+
+/// `cmd` (a cargo build) with Debian's rustc compiling the standard library from its
+/// source. -Zbuild-std is unstable; RUSTC_BOOTSTRAP lets this released compiler accept it
+/// (the library source is that compiler's own, so the two always match).
+fn debian_build_std(cmd: &mut Command) -> &mut Command {
+    cmd.args(BUILD_STD)
+        .env("RUSTC", DEBIAN_RUSTC)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env_remove("RUSTC_WRAPPER")
+        .env_remove("RUSTDOC")
+}
+
 fn build_win64(root: &Path, target: &Path, package: &str, crate_name: &str) -> Result<PathBuf, BuildError> {
     let Some(linker) = find_tool(root, MINGW_GCC) else {
         return Err(BuildError::Missing(format!(
@@ -198,32 +227,19 @@ fn build_win64(root: &Path, target: &Path, package: &str, crate_name: &str) -> R
     let host_rustc = std::env::var_os("RUSTC").map(PathBuf::from).unwrap_or_else(|| "rustc".into());
     let host_has_std =
         sysroot(&host_rustc).is_some_and(|s| s.join("lib/rustlib").join(WIN64.triple).join("lib").is_dir());
-    let debian_src = sysroot(Path::new(DEBIAN_RUSTC))
-        .map(|s| s.join("lib/rustlib/src/rust/library/Cargo.lock"))
-        .filter(|l| l.is_file());
     if host_has_std {
         println!("fmu-build: win64: cargo {}", cdylib_args(package, WIN64.triple).join(" "));
         cmd = Command::new(host_cargo());
         cmd.args(cdylib_args(package, WIN64.triple));
-    } else if debian_src.is_some() && Path::new(DEBIAN_CARGO).is_file() {
+    } else if debian_std_source() {
         // 2. Debian's rustc-web with the standard library compiled from its rust-web-src.
-        // -Zbuild-std is unstable; RUSTC_BOOTSTRAP lets this released compiler accept it
-        // (the library source is that compiler's own, so the two always match).
         println!(
-            "fmu-build: win64: {DEBIAN_CARGO} {} -Zbuild-std=std,panic_unwind \
-             -Zbuild-std-features=panic-unwind (Debian rustc-web, std from rust-web-src)",
-            cdylib_args(package, WIN64.triple).join(" ")
+            "fmu-build: win64: {DEBIAN_CARGO} {} {} (Debian rustc-web, std from rust-web-src)",
+            cdylib_args(package, WIN64.triple).join(" "),
+            BUILD_STD.join(" ")
         );
         cmd = Command::new(DEBIAN_CARGO);
-        cmd.args(cdylib_args(package, WIN64.triple))
-            .arg("-Zbuild-std=std,panic_unwind")
-            // Without `backtrace`: a panic message, caught at the FMI boundary, needs no
-            // DWARF symbolizer (a fifth of the DLL).
-            .arg("-Zbuild-std-features=panic-unwind")
-            .env("RUSTC", DEBIAN_RUSTC)
-            .env("RUSTC_BOOTSTRAP", "1")
-            .env_remove("RUSTC_WRAPPER")
-            .env_remove("RUSTDOC");
+        debian_build_std(cmd.args(cdylib_args(package, WIN64.triple)));
     } else {
         return Err(BuildError::Missing(format!(
             "win64: no Rust standard library for {t}: the host rustc ({h}) has none (rustup target \

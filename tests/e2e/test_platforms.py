@@ -216,3 +216,17 @@ def test_wine_dll_matches_the_linux_library(flights, nevada):
     # least 1 mm) still catches a real divergence (a wrong branch or event: metres).
     bound = max(1e-3, 3.0 * launch_sensitivity(nevada))
     assert diff < bound, f"max |z_win64 - z_linux64| = {diff} m, bound {bound} m"
+
+
+# Every run of an importer extracts the archive (fmpy's simulate_fmu does, per call), so the
+# FMU is kept small: both platforms' libraries, the baked shape table and the documentation
+# together in 1 MB.
+FMU_SIZE_LIMIT = 1_000_000
+
+
+def test_the_default_fmu_with_both_platforms_is_at_most_1_mb():
+    with zipfile.ZipFile(NEVADA_FMU) as z:
+        names = z.namelist()
+    assert "binaries/linux64/aerobot.so" in names and "binaries/win64/aerobot.dll" in names, names
+    size = NEVADA_FMU.stat().st_size
+    assert size <= FMU_SIZE_LIMIT, f"{NEVADA_FMU.name} is {size} bytes, more than {FMU_SIZE_LIMIT}"
