@@ -19,23 +19,20 @@ pub type fmi2Char = c_char;
 pub type fmi2String = *const fmi2Char;
 pub type fmi2Byte = c_char;
 
-pub type fmi2Status = c_uint;
-pub const fmi2OK: fmi2Status = 0;
-pub const fmi2Warning: fmi2Status = 1;
-pub const fmi2Discard: fmi2Status = 2;
-pub const fmi2Error: fmi2Status = 3;
-pub const fmi2Fatal: fmi2Status = 4;
-pub const fmi2Pending: fmi2Status = 5;
+/// A C enumeration of the headers: the `c_uint` type and its items, valued as the header
+/// values them.
+macro_rules! c_enum {
+    ($ty:ident: $($item:ident = $value:literal),+) => {
+        pub type $ty = c_uint;
+        $(pub const $item: $ty = $value;)+
+    };
+}
 
-pub type fmi2Type = c_uint;
-pub const fmi2ModelExchange: fmi2Type = 0;
-pub const fmi2CoSimulation: fmi2Type = 1;
-
-pub type fmi2StatusKind = c_uint;
-pub const fmi2DoStepStatus: fmi2StatusKind = 0;
-pub const fmi2PendingStatus: fmi2StatusKind = 1;
-pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
-pub const fmi2Terminated: fmi2StatusKind = 3;
+c_enum!(fmi2Status: fmi2OK = 0, fmi2Warning = 1, fmi2Discard = 2, fmi2Error = 3, fmi2Fatal = 4,
+    fmi2Pending = 5);
+c_enum!(fmi2Type: fmi2ModelExchange = 0, fmi2CoSimulation = 1);
+c_enum!(fmi2StatusKind: fmi2DoStepStatus = 0, fmi2PendingStatus = 1, fmi2LastSuccessfulTime = 2,
+    fmi2Terminated = 3);
 
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;

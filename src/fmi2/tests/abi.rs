@@ -108,22 +108,20 @@ fn constants_match_the_header() {
     assert_eq!(ffi::fmi2Version.to_bytes_with_nul(), h::fmi2Version);
     assert_eq!(ffi::fmi2True as u32, h::fmi2True);
     assert_eq!(ffi::fmi2False as u32, h::fmi2False);
-    let pairs = [
-        (ffi::fmi2OK, h::fmi2Status_fmi2OK),
-        (ffi::fmi2Warning, h::fmi2Status_fmi2Warning),
-        (ffi::fmi2Discard, h::fmi2Status_fmi2Discard),
-        (ffi::fmi2Error, h::fmi2Status_fmi2Error),
-        (ffi::fmi2Fatal, h::fmi2Status_fmi2Fatal),
-        (ffi::fmi2Pending, h::fmi2Status_fmi2Pending),
-        (ffi::fmi2ModelExchange, h::fmi2Type_fmi2ModelExchange),
-        (ffi::fmi2CoSimulation, h::fmi2Type_fmi2CoSimulation),
-        (ffi::fmi2DoStepStatus, h::fmi2StatusKind_fmi2DoStepStatus),
-        (ffi::fmi2PendingStatus, h::fmi2StatusKind_fmi2PendingStatus),
-        (ffi::fmi2LastSuccessfulTime, h::fmi2StatusKind_fmi2LastSuccessfulTime),
-        (ffi::fmi2Terminated, h::fmi2StatusKind_fmi2Terminated),
-    ];
-    for (a, b) in pairs {
-        assert_eq!(a, b);
+    // bindgen names an enumeration's item after its type: fmi2Status_fmi2OK.
+    macro_rules! same_as_header {
+        ($($ours:ident = $header:ident),+) => {
+            $(assert_eq!(ffi::$ours, h::$header, stringify!($ours));)+
+        };
+    }
+    same_as_header! {
+        fmi2OK = fmi2Status_fmi2OK, fmi2Warning = fmi2Status_fmi2Warning,
+        fmi2Discard = fmi2Status_fmi2Discard, fmi2Error = fmi2Status_fmi2Error,
+        fmi2Fatal = fmi2Status_fmi2Fatal, fmi2Pending = fmi2Status_fmi2Pending,
+        fmi2ModelExchange = fmi2Type_fmi2ModelExchange, fmi2CoSimulation = fmi2Type_fmi2CoSimulation,
+        fmi2DoStepStatus = fmi2StatusKind_fmi2DoStepStatus, fmi2PendingStatus = fmi2StatusKind_fmi2PendingStatus,
+        fmi2LastSuccessfulTime = fmi2StatusKind_fmi2LastSuccessfulTime,
+        fmi2Terminated = fmi2StatusKind_fmi2Terminated
     }
 }
 

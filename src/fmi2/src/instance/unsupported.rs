@@ -23,56 +23,39 @@ unsafe fn unsupported<M: Fmi2Model>(
     call::<M>(inst, func, args, |_, _| Err(format!("not supported by this FMU {why}")))
 }
 
-/// `fmi2GetDirectionalDerivative`: not provided (providesDirectionalDerivative = false).
-///
-/// # Safety
-/// `c` NULL or a live handle of this model; the arrays are not read.
-pub unsafe fn get_directional_derivative<M: Fmi2Model>(
-    c: fmi2Component,
-    _unknowns: *const fmi2ValueReference,
-    n_unknown: usize,
-    _knowns: *const fmi2ValueReference,
-    n_known: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
-) -> fmi2Status {
-    let why = "(providesDirectionalDerivative is false in modelDescription.xml)";
-    let args = format_args!("fmi2GetDirectionalDerivative(nUnknown = {n_unknown}, nKnown = {n_known})");
-    // SAFETY: the function's contract.
-    unsafe { unsupported::<M>(c, Func::GetDirectionalDerivative, args, why) }
+/// Each refused function: its arguments (only the counts are read), the trace of a call,
+/// and why (the capability flag that rules it out).
+macro_rules! refused {
+    ($($(#[$doc:meta])* $f:ident($($arg:ident: $ty:ty),*) = $func:ident, $trace:literal, $why:expr;)*) => {$(
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `c` NULL or a live handle of this model; the arrays are not read.
+        pub unsafe fn $f<M: Fmi2Model>(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
+            // SAFETY: the function's contract.
+            unsafe { unsupported::<M>(c, Func::$func, format_args!($trace), $why) }
+        }
+    )*};
 }
 
-/// `fmi2SetRealInputDerivatives`: not supported (canInterpolateInputs = false).
-///
-/// # Safety
-/// `c` NULL or a live handle of this model; the arrays are not read.
-pub unsafe fn set_real_input_derivatives<M: Fmi2Model>(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
-) -> fmi2Status {
-    let why = "(canInterpolateInputs is false in modelDescription.xml): inputs are held constant over a \
-               communication step";
-    let args = format_args!("fmi2SetRealInputDerivatives(nvr = {nvr})");
-    // SAFETY: the function's contract.
-    unsafe { unsupported::<M>(c, Func::SetRealInputDerivatives, args, why) }
-}
+refused! {
+    /// `fmi2GetDirectionalDerivative`: not provided (providesDirectionalDerivative = false).
+    get_directional_derivative(_unknowns: *const fmi2ValueReference, n_unknown: usize,
+        _knowns: *const fmi2ValueReference, n_known: usize, _dv_known: *const fmi2Real,
+        _dv_unknown: *mut fmi2Real) = GetDirectionalDerivative,
+        "fmi2GetDirectionalDerivative(nUnknown = {n_unknown}, nKnown = {n_known})",
+        "(providesDirectionalDerivative is false in modelDescription.xml)";
 
-/// `fmi2GetRealOutputDerivatives`: not supported (maxOutputDerivativeOrder = 0).
-///
-/// # Safety
-/// `c` NULL or a live handle of this model; the arrays are not read.
-pub unsafe fn get_real_output_derivatives<M: Fmi2Model>(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
-) -> fmi2Status {
-    let why = "(maxOutputDerivativeOrder is 0 in modelDescription.xml)";
-    let args = format_args!("fmi2GetRealOutputDerivatives(nvr = {nvr})");
-    // SAFETY: the function's contract.
-    unsafe { unsupported::<M>(c, Func::GetRealOutputDerivatives, args, why) }
+    /// `fmi2SetRealInputDerivatives`: not supported (canInterpolateInputs = false).
+    set_real_input_derivatives(_vr: *const fmi2ValueReference, nvr: usize,
+        _order: *const fmi2Integer, _value: *const fmi2Real) = SetRealInputDerivatives,
+        "fmi2SetRealInputDerivatives(nvr = {nvr})",
+        "(canInterpolateInputs is false in modelDescription.xml): inputs are held constant over a \
+         communication step";
+
+    /// `fmi2GetRealOutputDerivatives`: not supported (maxOutputDerivativeOrder = 0).
+    get_real_output_derivatives(_vr: *const fmi2ValueReference, nvr: usize,
+        _order: *const fmi2Integer, _value: *mut fmi2Real) = GetRealOutputDerivatives,
+        "fmi2GetRealOutputDerivatives(nvr = {nvr})",
+        "(maxOutputDerivativeOrder is 0 in modelDescription.xml)";
 }
