@@ -20,34 +20,22 @@ fn fmu_state_get_set_serialize_continue_bit_identically() {
     assert_eq!(run(&f, t1, h, 20), reference);
 
     // Serialize, deserialize into a new state, restore.
-    let mut size = 0usize;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, st, &mut size) }, fmi2OK);
-    let mut bytes = vec![0u8; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, st, bytes.as_mut_ptr() as *mut fmi2Byte, size) }, fmi2OK);
-    let mut st2: fmi2FMUstate = null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr() as *const fmi2Byte, size, &mut st2) },
-        fmi2OK
-    );
+    let bytes = serialized(&f, st);
+    let size = bytes.len();
+    let st2 = deserialized(&f, &bytes);
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, st2) }, fmi2OK);
     assert_eq!(run(&f, t1, h, 20), reference);
 
     // Into another instance (of this FMU), in another state of the machine.
     let g = Fmu::new();
-    let mut st3: fmi2FMUstate = null_mut();
-    assert_eq!(
-        unsafe { fmi2DeSerializeFMUstate(g.c, bytes.as_ptr() as *const fmi2Byte, size, &mut st3) },
-        fmi2OK
-    );
+    let st3 = deserialized(&g, &bytes);
     assert_eq!(unsafe { fmi2SetFMUstate(g.c, st3) }, fmi2OK);
     assert_eq!(run(&g, t1, h, 20), reference);
     // The restored layer state includes the call-sequence state and the experiment.
     assert_eq!(g.set_r(lag::K, 1.0), fmi2Error, "k is fixed: not settable in stepComplete");
 
     // Serialize the same bytes twice (a re-serialized state is identical).
-    let mut again = vec![0u8; size];
-    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, st2, again.as_mut_ptr() as *mut fmi2Byte, size) }, fmi2OK);
-    assert_eq!(again, bytes);
+    assert_eq!(serialized(&f, st2), bytes);
 
     // A buffer too small is an error.
     let mut small = vec![0u8; size - 1];
@@ -88,10 +76,8 @@ fn corrupt_truncated_and_foreign_states_are_errors() {
     f.init();
     let mut st: fmi2FMUstate = null_mut();
     unsafe { fmi2GetFMUstate(f.c, &mut st) };
-    let mut size = 0usize;
-    unsafe { fmi2SerializedFMUstateSize(f.c, st, &mut size) };
-    let mut bytes = vec![0u8; size];
-    unsafe { fmi2SerializeFMUstate(f.c, st, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
+    let bytes = serialized(&f, st);
+    let size = bytes.len();
 
     let mut corrupt = bytes.clone();
     corrupt[size / 2] ^= 0x10;
@@ -137,6 +123,24 @@ fn corrupt_truncated_and_foreign_states_are_errors() {
     // Freed twice: the second is refused.
     let mut stale = first_freed(&f);
     assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut stale) }, fmi2Error);
+}
+
+/// The bytes of `st` serialized by `f`, each call asserted fmi2OK.
+fn serialized(f: &Fmu, st: fmi2FMUstate) -> Vec<u8> {
+    let mut size = 0usize;
+    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, st, &mut size) }, fmi2OK);
+    let mut bytes = vec![0u8; size];
+    assert_eq!(unsafe { fmi2SerializeFMUstate(f.c, st, bytes.as_mut_ptr() as *mut fmi2Byte, size) }, fmi2OK);
+    bytes
+}
+
+/// A new state of `f` deserialized from `bytes`, asserted fmi2OK.
+fn deserialized(f: &Fmu, bytes: &[u8]) -> fmi2FMUstate {
+    let mut st: fmi2FMUstate = null_mut();
+    let status =
+        unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) };
+    assert_eq!(status, fmi2OK);
+    st
 }
 
 /// A state handle that has been freed already.
