@@ -6,7 +6,7 @@
 //! bring up to date, checks and clamps) and puts `fmi2::table_get_set!();` into its
 //! `impl Fmi2Model`.
 
-use model_description::{Access, Entry, Value, VrIndex};
+use model_description::{Access, Causality, Entry, Value, VrIndex};
 
 use crate::cache::ProcessCache;
 use crate::model::SetOutcome;
@@ -46,14 +46,14 @@ impl<V> Table<V> {
 pub trait TableModel {
     type Values: 'static;
 
-    /// The model's table.
-    fn table() -> &'static Table<Self::Values>;
+    /// The model's table (a `static`, whose index lives as long as the process's caches).
+    const TABLE: &'static Table<Self::Values>;
 
     /// The values the entries read.
     fn values(&self) -> &Self::Values;
 
-    /// Called before `e` is read: brings what it reads up to date (outputs, say).
-    fn prepare_read(&mut self, _e: &'static Entry<Self::Values>) -> Result<(), String> {
+    /// Called before an output is read: brings the outputs up to date.
+    fn update_outputs(&mut self) -> Result<(), String> {
         Ok(())
     }
 
@@ -62,17 +62,24 @@ pub trait TableModel {
     fn write(&mut self, e: &'static Entry<Self::Values>, value: Value) -> Result<SetOutcome, String>;
 }
 
+/// The entry of `vr`, with the outputs brought up to date if it is one.
+fn prepare_read<M: TableModel>(m: &mut M, vr: u32) -> Result<&'static Entry<M::Values>, String> {
+    let e = M::TABLE.entry(vr)?;
+    if e.causality == Causality::Output {
+        m.update_outputs()?;
+    }
+    Ok(e)
+}
+
 /// The value of variable `vr`.
 pub fn read<M: TableModel>(m: &mut M, vr: u32) -> Result<Value, String> {
-    let e = M::table().entry(vr)?;
-    m.prepare_read(e)?;
+    let e = prepare_read(m, vr)?;
     Ok(e.get(m.values()))
 }
 
 /// The String variable `vr`, borrowed from the values (no copy).
 pub fn read_str<M: TableModel>(m: &mut M, vr: u32) -> Result<&str, String> {
-    let e = M::table().entry(vr)?;
-    m.prepare_read(e)?;
+    let e = prepare_read(m, vr)?;
     match e.access {
         Access::String { get, .. } => Ok(get(m.values())),
         _ => Err(format!("vr {vr} ({}): not a String", e.name)),
@@ -81,7 +88,7 @@ pub fn read_str<M: TableModel>(m: &mut M, vr: u32) -> Result<&str, String> {
 
 /// Sets variable `vr` to `value` through [`TableModel::write`].
 pub fn write<M: TableModel>(m: &mut M, vr: u32, value: Value) -> Result<SetOutcome, String> {
-    let e = M::table().entry(vr)?;
+    let e = M::TABLE.entry(vr)?;
     m.write(e, value)
 }
 

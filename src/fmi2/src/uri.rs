@@ -6,7 +6,7 @@
 //! `file:///C:/path`. Anything else (NULL, another scheme, a remote host) gives `None`:
 //! the model decides whether it can live without its resources.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Turn a resource-location URI into a local path, or `None` if it is not a local file URI.
 ///
@@ -98,6 +98,22 @@ fn hex(c: u8) -> Option<u8> {
         b'A'..=b'F' => Some(c - b'A' + 10),
         _ => None,
     }
+}
+
+/// The file `name` of the FMU's resources directory, parsed by `parse`, or `None` when
+/// there is no such directory or file. Errors name the file (`what` says what it is).
+pub fn read_resource<T>(
+    resources: Option<&Path>,
+    name: &str,
+    what: &str,
+    parse: impl FnOnce(&str) -> Result<T, String>,
+) -> Result<Option<T>, String> {
+    let Some(file) = resources.map(|r| r.join(name)).filter(|f| f.is_file()) else {
+        return Ok(None);
+    };
+    let text = std::fs::read_to_string(&file)
+        .map_err(|e| format!("cannot read the {what} {}: {e}", file.display()))?;
+    parse(&text).map(Some).map_err(|e| format!("{}: {e}", file.display()))
 }
 
 #[cfg(all(test, not(windows)))]

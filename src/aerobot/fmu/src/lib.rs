@@ -57,12 +57,8 @@ fn preload_table(resources: Option<&Path>) -> String {
 /// The start values of an instance: the preset in `resources`, or the built-in defaults
 /// when the FMU has no preset (or the importer gave no resource location).
 pub fn start_values(resources: Option<&Path>) -> Result<ModelValues, String> {
-    let Some(file) = resources.map(|r| r.join(PRESET_FILE)).filter(|f| f.is_file()) else {
-        return Ok(ModelValues::default());
-    };
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("cannot read the design-point preset {}: {e}", file.display()))?;
-    table::load_preset(&text).map_err(|e| format!("{}: {e}", file.display()))
+    let preset = fmi2::uri::read_resource(resources, PRESET_FILE, "design-point preset", table::load_preset)?;
+    Ok(preset.unwrap_or_default())
 }
 
 /// What an FMU's design point gives every instance: the start values, the variables with
@@ -196,19 +192,14 @@ impl Aerobot {
 impl TableModel for Aerobot {
     type Values = ModelValues;
 
-    fn table() -> &'static Table<ModelValues> {
-        &TABLE
-    }
+    const TABLE: &'static Table<ModelValues> = &TABLE;
 
     fn values(&self) -> &ModelValues {
         &self.state.values
     }
 
-    fn prepare_read(&mut self, e: &'static Entry<ModelValues>) -> Result<(), String> {
-        if e.causality == Causality::Output {
-            self.refresh_outputs()?;
-        }
-        Ok(())
+    fn update_outputs(&mut self) -> Result<(), String> {
+        self.refresh_outputs()
     }
 
     fn write(&mut self, e: &'static Entry<ModelValues>, value: Value) -> Result<SetOutcome, String> {

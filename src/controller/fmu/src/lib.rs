@@ -22,7 +22,7 @@ use controller_physics::{Controller, Values};
 use controller_variables as table;
 use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetOutcome, Step, StepOutcome};
 use fmi2::{Table, TableModel};
-use model_description::{Causality, Entry, LogCategory, Value, Variable};
+use model_description::{Entry, LogCategory, Value, Variable};
 use serde::{Deserialize, Serialize};
 
 /// The variable table, and the variables with the GUID, built once per process and
@@ -54,16 +54,14 @@ pub struct ControllerFmu {
 impl TableModel for ControllerFmu {
     type Values = Values;
 
-    fn table() -> &'static Table<Values> {
-        &TABLE
-    }
+    const TABLE: &'static Table<Values> = &TABLE;
 
     fn values(&self) -> &Values {
         &self.state.values
     }
 
-    fn prepare_read(&mut self, e: &'static Entry<Values>) -> Result<(), String> {
-        if e.causality == Causality::Output && self.state.fresh_inputs {
+    fn update_outputs(&mut self) -> Result<(), String> {
+        if self.state.fresh_inputs {
             let s = &mut self.state;
             s.values.outputs = s.law.evaluate(&s.values.params, s.t, &s.values.inputs)?;
         }

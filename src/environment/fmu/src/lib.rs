@@ -36,12 +36,8 @@ pub const PRESET_FILE: &str = "preset.toml";
 /// The start values of an instance: the preset in `resources`, or the built-in Nevada
 /// defaults when the FMU has no preset (or the importer gave no resource location).
 pub fn start_values(resources: Option<&Path>) -> Result<Preset, String> {
-    let Some(file) = resources.map(|r| r.join(PRESET_FILE)).filter(|f| f.is_file()) else {
-        return Ok(table::nevada());
-    };
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("cannot read the preset {}: {e}", file.display()))?;
-    table::parse_preset(&text).map_err(|e| format!("{}: {e}", file.display()))
+    let preset = fmi2::uri::read_resource(resources, PRESET_FILE, "preset", table::parse_preset)?;
+    Ok(preset.unwrap_or_else(table::nevada))
 }
 
 /// What an FMU's preset gives every instance, computed once per resource directory.
@@ -127,17 +123,15 @@ impl EnvironmentFmu {
 impl TableModel for EnvironmentFmu {
     type Values = EnvValues;
 
-    fn table() -> &'static Table<EnvValues> {
-        &TABLE
-    }
+    const TABLE: &'static Table<EnvValues> = &TABLE;
 
     fn values(&self) -> &EnvValues {
         &self.state.values
     }
 
-    fn prepare_read(&mut self, e: &'static Entry<EnvValues>) -> Result<(), String> {
+    fn update_outputs(&mut self) -> Result<(), String> {
         // In initialization mode the outputs are those of the start time.
-        if e.causality == Causality::Output && !self.state.initialized {
+        if !self.state.initialized {
             self.evaluate(self.state.start_time)
                 .map_err(|m| format!("the outputs at the start cannot be computed: {m}"))?;
         }
