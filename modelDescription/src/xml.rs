@@ -101,67 +101,66 @@ pub fn check(md: &ModelDescription) -> Result<(), String> {
     md.feedthrough.check(&md.variables).map_err(|e| format!("{}: {e}", md.model_name))
 }
 
-fn write_units(out: &mut String, units: &[Unit]) {
-    if units.is_empty() {
+/// An optional list element at `indent`: `<tag>`, each item written by `item`, `</tag>`;
+/// nothing when there are no items.
+fn section<T>(out: &mut String, indent: &str, tag: &str, items: &[T], mut item: impl FnMut(&mut String, &T)) {
+    if items.is_empty() {
         return;
     }
-    out.push_str("  <UnitDefinitions>\n");
-    for u in units {
-        let _ = write!(out, "    <Unit name=\"{}\">\n      <BaseUnit", escape(u.name));
-        let b = &u.base;
-        for (name, e) in [
-            ("kg", b.kg),
-            ("m", b.m),
-            ("s", b.s),
-            ("A", b.a),
-            ("K", b.k),
-            ("mol", b.mol),
-            ("cd", b.cd),
-            ("rad", b.rad),
-        ] {
-            if e != 0 {
-                let _ = write!(out, " {name}=\"{e}\"");
-            }
-        }
-        if b.factor != 1.0 {
-            let _ = write!(out, " factor=\"{}\"", real(b.factor));
-        }
-        if b.offset != 0.0 {
-            let _ = write!(out, " offset=\"{}\"", real(b.offset));
-        }
-        out.push_str("/>\n");
-        for d in &u.display_units {
-            let _ = write!(out, "      <DisplayUnit name=\"{}\"", escape(d.name));
-            if d.factor != 1.0 {
-                let _ = write!(out, " factor=\"{}\"", real(d.factor));
-            }
-            if d.offset != 0.0 {
-                let _ = write!(out, " offset=\"{}\"", real(d.offset));
-            }
-            out.push_str("/>\n");
-        }
-        out.push_str("    </Unit>\n");
+    let _ = writeln!(out, "{indent}<{tag}>");
+    for x in items {
+        item(out, x);
     }
-    out.push_str("  </UnitDefinitions>\n");
+    let _ = writeln!(out, "{indent}</{tag}>");
 }
 
-fn write_types(out: &mut String, types: &[EnumerationType]) {
-    if types.is_empty() {
-        return;
+/// The `factor` and `offset` attributes of a unit, each left out at its default.
+fn write_scale(out: &mut String, factor: f64, offset: f64) {
+    if factor != 1.0 {
+        let _ = write!(out, " factor=\"{}\"", real(factor));
     }
-    out.push_str("  <TypeDefinitions>\n");
-    for t in types {
-        let _ = writeln!(out, "    <SimpleType name=\"{}\">\n      <Enumeration>", escape(t.name));
-        for item in &t.items {
-            let _ = write!(out, "        <Item name=\"{}\" value=\"{}\"", escape(item.name), item.value);
-            if !item.description.is_empty() {
-                let _ = write!(out, " description=\"{}\"", escape(item.description));
-            }
-            out.push_str("/>\n");
+    if offset != 0.0 {
+        let _ = write!(out, " offset=\"{}\"", real(offset));
+    }
+}
+
+fn write_unit(out: &mut String, u: &Unit) {
+    let _ = write!(out, "    <Unit name=\"{}\">\n      <BaseUnit", escape(u.name));
+    let b = &u.base;
+    for (name, e) in [
+        ("kg", b.kg),
+        ("m", b.m),
+        ("s", b.s),
+        ("A", b.a),
+        ("K", b.k),
+        ("mol", b.mol),
+        ("cd", b.cd),
+        ("rad", b.rad),
+    ] {
+        if e != 0 {
+            let _ = write!(out, " {name}=\"{e}\"");
         }
-        out.push_str("      </Enumeration>\n    </SimpleType>\n");
     }
-    out.push_str("  </TypeDefinitions>\n");
+    write_scale(out, b.factor, b.offset);
+    out.push_str("/>\n");
+    for d in &u.display_units {
+        let _ = write!(out, "      <DisplayUnit name=\"{}\"", escape(d.name));
+        write_scale(out, d.factor, d.offset);
+        out.push_str("/>\n");
+    }
+    out.push_str("    </Unit>\n");
+}
+
+fn write_type(out: &mut String, t: &EnumerationType) {
+    let _ = writeln!(out, "    <SimpleType name=\"{}\">\n      <Enumeration>", escape(t.name));
+    for item in &t.items {
+        let _ = write!(out, "        <Item name=\"{}\" value=\"{}\"", escape(item.name), item.value);
+        if !item.description.is_empty() {
+            let _ = write!(out, " description=\"{}\"", escape(item.description));
+        }
+        out.push_str("/>\n");
+    }
+    out.push_str("      </Enumeration>\n    </SimpleType>\n");
 }
 
 fn write_experiment(out: &mut String, e: &DefaultExperiment) {
@@ -252,20 +251,16 @@ pub fn to_xml(md: &ModelDescription) -> String {
          providesDirectionalDerivative=\"false\"/>",
         escape(md.model_identifier)
     );
-    write_units(&mut out, &md.units);
-    write_types(&mut out, &md.enumerations);
-    if !md.log_categories.is_empty() {
-        out.push_str("  <LogCategories>\n");
-        for c in &md.log_categories {
-            let _ = writeln!(
-                out,
-                "    <Category name=\"{}\" description=\"{}\"/>",
-                escape(c.name),
-                escape(c.description)
-            );
-        }
-        out.push_str("  </LogCategories>\n");
-    }
+    section(&mut out, "  ", "UnitDefinitions", &md.units, write_unit);
+    section(&mut out, "  ", "TypeDefinitions", &md.enumerations, write_type);
+    section(&mut out, "  ", "LogCategories", &md.log_categories, |out, c| {
+        let _ = writeln!(
+            out,
+            "    <Category name=\"{}\" description=\"{}\"/>",
+            escape(c.name),
+            escape(c.description)
+        );
+    });
     write_experiment(&mut out, &md.default_experiment);
     out.push_str("  <ModelVariables>\n");
     for (i, v) in md.variables.iter().enumerate() {
@@ -273,25 +268,17 @@ pub fn to_xml(md: &ModelDescription) -> String {
     }
     out.push_str("  </ModelVariables>\n  <ModelStructure>\n");
     let ms = model_structure(md);
-    if !ms.outputs.is_empty() {
-        out.push_str("    <Outputs>\n");
-        for (index, dependencies) in &ms.outputs {
-            let _ = write!(out, "      <Unknown index=\"{index}\"");
-            if let Some(d) = dependencies {
-                let list: Vec<String> = d.iter().map(usize::to_string).collect();
-                let _ = write!(out, " dependencies=\"{}\"", list.join(" "));
-            }
-            out.push_str("/>\n");
+    section(&mut out, "    ", "Outputs", &ms.outputs, |out, (index, dependencies)| {
+        let _ = write!(out, "      <Unknown index=\"{index}\"");
+        if let Some(d) = dependencies {
+            let list: Vec<String> = d.iter().map(usize::to_string).collect();
+            let _ = write!(out, " dependencies=\"{}\"", list.join(" "));
         }
-        out.push_str("    </Outputs>\n");
-    }
-    if !ms.initial_unknowns.is_empty() {
-        out.push_str("    <InitialUnknowns>\n");
-        for index in &ms.initial_unknowns {
-            let _ = writeln!(out, "      <Unknown index=\"{index}\"/>");
-        }
-        out.push_str("    </InitialUnknowns>\n");
-    }
+        out.push_str("/>\n");
+    });
+    section(&mut out, "    ", "InitialUnknowns", &ms.initial_unknowns, |out, index| {
+        let _ = writeln!(out, "      <Unknown index=\"{index}\"/>");
+    });
     out.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
     out
 }
