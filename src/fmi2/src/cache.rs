@@ -39,6 +39,15 @@ impl<T> Default for ProcessCache<T> {
     }
 }
 
+/// What an FMU's resources give every instance: the start values, the variables with
+/// those start values and the GUID, and `extra`, what else the model derived from them.
+pub struct Design<V, X = ()> {
+    pub defaults: V,
+    pub variables: Vec<model_description::Variable>,
+    pub guid: String,
+    pub extra: X,
+}
+
 /// What an FMU derives from its resources directory (a preset's start values, the
 /// variables and GUID of its model description), computed once per directory and process,
 /// not at every instantiation; released on unload like a [`ProcessCache`].

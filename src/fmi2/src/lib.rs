@@ -22,7 +22,7 @@ mod serial;
 pub mod table;
 pub mod uri;
 
-pub use cache::{DesignCache, ProcessCache};
+pub use cache::{Design, DesignCache, ProcessCache};
 pub use log::{Logger, LAYER_LOG_CATEGORIES};
 /// The name `docs/architecture.md` uses for the trait.
 pub use model::Fmi2Model as Model;

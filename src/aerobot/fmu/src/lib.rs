@@ -61,16 +61,10 @@ pub fn start_values(resources: Option<&Path>) -> Result<ModelValues, String> {
     Ok(preset.unwrap_or_default())
 }
 
-/// What an FMU's design point gives every instance: the start values, the variables with
-/// those start values, and the GUID. Computed once per resource directory and process
-/// (the GUID hashes the whole model description), not at every instantiation.
-struct Design {
-    defaults: ModelValues,
-    variables: Vec<Variable>,
-    guid: String,
-    /// What became of the baked shape table (logged at instantiation).
-    table_note: String,
-}
+/// The design point of an FMU, computed once per resource directory and process (the GUID
+/// hashes the whole model description), not at every instantiation; `extra` says what
+/// became of the baked shape table (logged at instantiation).
+type Design = fmi2::Design<ModelValues, String>;
 
 /// The design points computed so far, by resources directory, and the variable table
 /// (released on unload).
@@ -81,13 +75,8 @@ static TABLE: Table<ModelValues> = Table::new(table::table);
 fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
     DESIGNS.get(resources, |resources| {
         let defaults = start_values(resources)?;
-        let table_note = preload_table(resources);
-        Ok(Design {
-            variables: table::variables(&defaults),
-            guid: table::guid(&defaults),
-            defaults,
-            table_note,
-        })
+        let extra = preload_table(resources);
+        Ok(Design { variables: table::variables(&defaults), guid: table::guid(&defaults), defaults, extra })
     })
 }
 
@@ -356,7 +345,7 @@ impl Fmi2Model for Aerobot {
 
     fn instantiate(ctx: &InstantiateContext<'_>, log: &mut Logger<'_>) -> Result<Self, String> {
         let design = design(ctx.resources.as_deref())?;
-        log.info(LOG_EVENTS, format_args!("{}", design.table_note));
+        log.info(LOG_EVENTS, format_args!("{}", design.extra));
         Ok(Aerobot {
             state: AerobotState { values: design.defaults.clone(), sim: None, start_time: 0.0 },
             design,

@@ -41,11 +41,7 @@ pub fn start_values(resources: Option<&Path>) -> Result<Preset, String> {
 }
 
 /// What an FMU's preset gives every instance, computed once per resource directory.
-struct Design {
-    defaults: EnvValues,
-    variables: Vec<Variable>,
-    guid: String,
-}
+type Design = fmi2::Design<EnvValues>;
 
 /// The design points computed so far, by resources directory, and the variable table
 /// (released on unload).
@@ -56,7 +52,7 @@ fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
     DESIGNS.get(resources, |resources| {
         let preset = start_values(resources)?;
         let md = table::description(&preset);
-        Ok(Design { defaults: preset.values, variables: md.variables, guid: md.guid })
+        Ok(Design { defaults: preset.values, variables: md.variables, guid: md.guid, extra: () })
     })
 }
 
