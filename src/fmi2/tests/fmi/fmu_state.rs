@@ -22,7 +22,7 @@ fn fmu_state_get_set_serialize_continue_bit_identically() {
     // Serialize, deserialize into a new state, restore.
     let bytes = serialized(&f, st);
     let size = bytes.len();
-    let st2 = deserialized(&f, &bytes);
+    let mut st2 = deserialized(&f, &bytes);
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, st2) }, fmi2OK);
     assert_eq!(run(&f, t1, h, 20), reference);
 
