@@ -22,7 +22,7 @@ mod serial;
 pub mod table;
 pub mod uri;
 
-pub use cache::{DesignCache, ProcessCache};
+pub use cache::{Design, DesignCache, ProcessCache};
 pub use log::{Logger, LAYER_LOG_CATEGORIES};
 pub use model::{Experiment, Fmi2Model, InstantiateContext, SetOutcome, Step, StepOutcome};
 pub use model_description;

@@ -60,24 +60,19 @@ fn preload_table(resources: Option<&Path>) -> String {
 /// The start values of an instance: the preset's, baked in `resources`, or the built-in
 /// defaults when the FMU has none (or the importer gave no resource location).
 pub fn start_values(resources: Option<&Path>) -> Result<ModelValues, String> {
-    let Some(file) = resources.map(|r| r.join(START_VALUES_FILE)).filter(|f| f.is_file()) else {
-        return Ok(ModelValues::default());
-    };
-    let bytes = std::fs::read(&file)
-        .map_err(|e| format!("cannot read the design point's start values {}: {e}", file.display()))?;
-    table::decode_start_values(&bytes).map_err(|e| format!("{}: {e}", file.display()))
+    let values = fmi2::uri::read_resource(
+        resources,
+        START_VALUES_FILE,
+        "design point's start values",
+        table::decode_start_values,
+    )?;
+    Ok(values.unwrap_or_default())
 }
 
-/// What an FMU's design point gives every instance: the start values, the variables with
-/// those start values, and the GUID. Computed once per resource directory and process
-/// (the GUID hashes the whole model description), not at every instantiation.
-struct Design {
-    defaults: ModelValues,
-    variables: Vec<Variable>,
-    guid: String,
-    /// What became of the baked shape table (logged at instantiation).
-    table_note: String,
-}
+/// The design point of an FMU, computed once per resource directory and process (the GUID
+/// hashes the whole model description), not at every instantiation; `extra` says what
+/// became of the baked shape table (logged at instantiation).
+type Design = fmi2::Design<ModelValues, String>;
 
 /// The design points computed so far, by resources directory, and the variable table
 /// (released on unload).
@@ -88,13 +83,8 @@ static TABLE: Table<ModelValues> = Table::new(table::table);
 fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
     DESIGNS.get(resources, |resources| {
         let defaults = start_values(resources)?;
-        let table_note = preload_table(resources);
-        Ok(Design {
-            variables: table::variables(&defaults),
-            guid: table::guid(&defaults),
-            defaults,
-            table_note,
-        })
+        let extra = preload_table(resources);
+        Ok(Design { variables: table::variables(&defaults), guid: table::guid(&defaults), defaults, extra })
     })
 }
 
@@ -199,19 +189,14 @@ impl Aerobot {
 impl TableModel for Aerobot {
     type Values = ModelValues;
 
-    fn table() -> &'static Table<ModelValues> {
-        &TABLE
-    }
+    const TABLE: &'static Table<ModelValues> = &TABLE;
 
     fn values(&self) -> &ModelValues {
         &self.state.values
     }
 
-    fn prepare_read(&mut self, e: &'static Entry<ModelValues>) -> Result<(), String> {
-        if e.causality == Causality::Output {
-            self.refresh_outputs()?;
-        }
-        Ok(())
+    fn update_outputs(&mut self) -> Result<(), String> {
+        self.refresh_outputs()
     }
 
     fn write(&mut self, e: &'static Entry<ModelValues>, value: Value) -> Result<SetOutcome, String> {
@@ -368,7 +353,7 @@ impl Fmi2Model for Aerobot {
 
     fn instantiate(ctx: &InstantiateContext<'_>, log: &mut Logger<'_>) -> Result<Self, String> {
         let design = design(ctx.resources.as_deref())?;
-        log.info(LOG_EVENTS, format_args!("{}", design.table_note));
+        log.info(LOG_EVENTS, format_args!("{}", design.extra));
         Ok(Aerobot {
             state: AerobotState { values: design.defaults.clone(), sim: None, start_time: 0.0 },
             design,
