@@ -124,11 +124,16 @@ fn table1_has_every_row() {
 /// Table 1's Earth altitudes behave as geopotential heights: evaluated there, every
 /// density and temperature matches the table to its rounding (temperatures exactly
 /// halfway, such as 27.85, are rounded up in the table).
+/// Table 1's rows for `planet` with `atm` evaluated at `at(altitude [m])`: the altitude
+/// [km], the state, and the table's density and temperature [C].
+fn at_table1(planet: &str, atm: Atmosphere, at: impl Fn(f64) -> f64) -> Vec<(f64, AtmState, f64, f64)> {
+    table1(planet).into_iter().map(|[km, rho, t_c]| (km, atm.at(at(km * 1e3)).unwrap(), rho, t_c)).collect()
+}
+
 #[test]
 fn table1_earth_at_geopotential_heights() {
-    let atm = Atmosphere::Earth { t_offset: 20.0 };
-    for [h_km, rho, t_c] in table1("earth") {
-        let s = atm.at(EARTH.geometric(h_km * 1e3)).unwrap();
+    let earth = Atmosphere::Earth { t_offset: 20.0 };
+    for (h_km, s, rho, t_c) in at_table1("earth", earth, |h| EARTH.geometric(h)) {
         assert_close(&format!("rho({h_km})"), s.rho, rho, 0.005);
         assert_close(&format!("T({h_km})"), s.t - 273.15, t_c, 0.0501);
     }
@@ -139,9 +144,7 @@ fn table1_earth_at_geopotential_heights() {
 /// (18 m at 10.8 km) is what separates the two tests.
 #[test]
 fn table1_earth_at_geometric_altitudes() {
-    let atm = Atmosphere::Earth { t_offset: 20.0 };
-    for [z_km, rho, t_c] in table1("earth") {
-        let s = atm.at(z_km * 1e3).unwrap();
+    for (z_km, s, rho, t_c) in at_table1("earth", Atmosphere::Earth { t_offset: 20.0 }, |z| z) {
         let std = us1976(z_km * 1e3).unwrap();
         assert_eq!(s.p, std.p, "offset must leave pressure standard");
         assert_close("T offset", s.t - std.t, 20.0, 1e-12);
@@ -154,8 +157,7 @@ fn table1_earth_at_geometric_altitudes() {
 #[test]
 fn table1_venus() {
     let atm = Atmosphere::Venus { t_offset: 0.0 };
-    for [z_km, rho, t_c] in table1("venus") {
-        let s = atm.at(z_km * 1e3).unwrap();
+    for (z_km, s, rho, t_c) in at_table1("venus", atm, |z| z) {
         assert_eq!(s, vira(z_km * 1e3).unwrap());
         assert_close(&format!("T({z_km})"), s.t - 273.15, t_c, 0.0501);
         // 61 km is not a VIRA level. Interpolating ln p (VIRA's recommendation) gives
