@@ -399,27 +399,28 @@ fn check_state(s: &AtmState) {
     assert!(s.dtdz.is_finite(), "{s:?}");
 }
 
+/// The states of `atm` at `z1` and above it at `z2`: both physical, the pressure lower above.
+fn falls(atm: &Atmosphere, z1: f64, z2: f64) -> Result<(AtmState, AtmState), TestCaseError> {
+    let (a, b) = (atm.at(z1).unwrap(), atm.at(z2).unwrap());
+    check_state(&a);
+    check_state(&b);
+    prop_assert!(b.p < a.p, "p({z2}) = {} >= p({z1}) = {}", b.p, a.p);
+    Ok((a, b))
+}
+
 proptest! {
     #[test]
     fn us1976_pressure_decreases(z1 in -5000.0..86000.0f64, dz in 1e-3..20000.0f64, off in -60.0..60.0f64) {
         let z2 = (z1 + dz).min(86_000.0);
         prop_assume!(z2 > z1);
-        let atm = Atmosphere::Earth { t_offset: off };
-        let (a, b) = (atm.at(z1).unwrap(), atm.at(z2).unwrap());
-        check_state(&a);
-        check_state(&b);
-        prop_assert!(b.p < a.p, "p({z2}) = {} >= p({z1}) = {}", b.p, a.p);
+        falls(&Atmosphere::Earth { t_offset: off }, z1, z2)?;
     }
 
     #[test]
     fn vira_pressure_decreases(z1 in 0.0..100000.0f64, dz in 1e-3..20000.0f64, off in -60.0..60.0f64) {
         let z2 = (z1 + dz).min(100_000.0);
         prop_assume!(z2 > z1);
-        let atm = Atmosphere::Venus { t_offset: off };
-        let (a, b) = (atm.at(z1).unwrap(), atm.at(z2).unwrap());
-        check_state(&a);
-        check_state(&b);
-        prop_assert!(b.p < a.p, "p({z2}) = {} >= p({z1}) = {}", b.p, a.p);
+        let (a, _) = falls(&Atmosphere::Venus { t_offset: off }, z1, z2)?;
         prop_assert_eq!(a.extrapolated, !(48e3..=70e3).contains(&z1));
     }
 
@@ -427,10 +428,7 @@ proptest! {
     fn external_pressure_decreases(z1 in -2000.0..4000.0f64, dz in 1e-2..2000.0f64,
                                    lapse in -0.01..0.01f64, t_ref in 200.0..350.0f64) {
         let atm = Atmosphere::external(Planet::Venus, 1000.0, 50_000.0, t_ref, lapse).unwrap();
-        let (a, b) = (atm.at(z1).unwrap(), atm.at(z1 + dz).unwrap());
-        check_state(&a);
-        check_state(&b);
-        prop_assert!(b.p < a.p);
+        falls(&atm, z1, z1 + dz)?;
     }
 }
 
