@@ -114,8 +114,7 @@ mod tests {
 
     #[test]
     fn the_venus_preset_is_venus_at_55_km() {
-        let root = crate::cli::repository_root();
-        let text = std::fs::read_to_string(root.join("presets/environment-venus.toml")).unwrap();
+        let text = testkit::preset_text("environment-venus");
         let p = parse_preset(&text).unwrap();
         assert_eq!((p.values.params.planet, p.values.params.t_offset), (aerobot_physics::Planet::Venus, 0.0));
         assert_eq!(p.values.inputs.z, 55_000.0);

@@ -66,8 +66,8 @@ pub struct FmuContents {
     pub documentation: BTreeMap<String, Vec<u8>>,
     /// Files under `resources/`.
     pub resources: BTreeMap<String, Vec<u8>>,
-    /// Files under `extra/` (layered standards' folders, e.g. the reference results of
-    /// [`crate::reference`]). Not read by the binary and not part of the GUID.
+    /// Files under `extra/` (layered standards' folders, e.g. the reference results, which
+    /// fmu-build's `reference` module packs). Not read by the binary and not part of the GUID.
     pub extra: BTreeMap<String, Vec<u8>>,
 }
 

@@ -125,23 +125,6 @@ mod tests {
     }
 
     #[test]
-    fn every_default_fmu_has_its_reference() {
-        let root = crate::cli::repository_root();
-        let stems = crate::aerobot::DEFAULT_BUILDS
-            .iter()
-            .map(|(_, f)| *f)
-            .chain(crate::environment::DEFAULT_BUILDS.iter().map(|(_, f)| *f))
-            .chain([crate::controller::FMU_FILE])
-            .map(|f| f.trim_end_matches(".fmu"));
-        for stem in stems {
-            let files = extra_files(&root, stem).unwrap();
-            assert_eq!(files.len(), 3, "{stem}: {:?}", files.keys());
-            let csv = String::from_utf8(files[&format!("{LS_NAME}/{stem}_out.csv")].clone()).unwrap();
-            assert!(csv.starts_with("time,"), "{stem}: {}", &csv[..csv.len().min(80)]);
-        }
-    }
-
-    #[test]
     fn half_a_reference_is_an_error() {
         let dir = std::env::temp_dir().join(format!("fmu-build-reference-{}", std::process::id()));
         std::fs::create_dir_all(dir.join(DIR)).unwrap();

@@ -263,3 +263,21 @@ fn a_preset_with_a_bad_start_utc_fails_at_build_time_naming_it() {
     assert!(e.contains("start_utc") && e.contains("yesterday"), "{e}");
     assert!(!out.exists());
 }
+
+#[test]
+fn every_default_fmu_has_its_reference() {
+    use fmu_build::reference::{extra_files, LS_NAME};
+    let root = testkit::repo_root();
+    let stems = fmu_build::aerobot::DEFAULT_BUILDS
+        .iter()
+        .map(|(_, f)| *f)
+        .chain(fmu_build::environment::DEFAULT_BUILDS.iter().map(|(_, f)| *f))
+        .chain([fmu_build::controller::FMU_FILE])
+        .map(|f| f.trim_end_matches(".fmu"));
+    for stem in stems {
+        let files = extra_files(&root, stem).unwrap();
+        assert_eq!(files.len(), 3, "{stem}: {:?}", files.keys());
+        let csv = String::from_utf8(files[&format!("{LS_NAME}/{stem}_out.csv")].clone()).unwrap();
+        assert!(csv.starts_with("time,"), "{stem}: {}", &csv[..csv.len().min(80)]);
+    }
+}

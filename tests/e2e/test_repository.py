@@ -65,3 +65,59 @@ def test_no_commit_hashes_in_docs():
     found = hits(files, HASH)
     assert not found, ("say what was measured, not the commit it was measured at:\n"
                        + "\n".join(found))
+
+
+# The house rule "small files with one concern" (docs/architecture.md): no source over this.
+MAX_SOURCE_LINES = 800
+
+
+def test_no_source_file_over_800_lines():
+    files = [f for f in tracked(".") if f.suffix in (".rs", ".py", ".c", ".h")]
+    assert files, "git ls-files found no sources"
+    long = [f"{f.relative_to(ROOT)}: {n} lines" for f in files
+            if (n := len(f.read_text(encoding="utf-8").splitlines())) > MAX_SOURCE_LINES]
+    assert not long, "split these by concern:\n" + "\n".join(long)
+
+
+def module_cycles(sources: dict[str, str]) -> list[str]:
+    """The pairs of top-level modules of one crate that reach each other through `crate::`
+    paths, from the text of each source file by its repository path (a module's own files
+    are `src/<module>.rs` and `src/<module>/...`)."""
+    crates: dict[str, dict[str, set[str]]] = {}
+    for rel, text in sources.items():
+        if "/src/" not in rel:
+            continue
+        crate, inner = rel.split("/src/", 1)
+        parts = inner.removesuffix(".rs").split("/")
+        if parts[-1] in ("lib", "main", "mod"):
+            parts = parts[:-1]
+        if not parts:
+            continue
+        edges = crates.setdefault(crate, {}).setdefault(parts[0], set())
+        edges.update(m for m in re.findall(r"crate::([a-z_0-9]+)", text) if m != parts[0])
+    found = []
+    for crate, graph in crates.items():
+        def reaches(a: str, b: str) -> bool:
+            seen, todo = set(), [a]
+            while todo:
+                for n in graph.get(todo.pop(), ()):
+                    if n == b:
+                        return True
+                    if n not in seen:
+                        seen.add(n)
+                        todo.append(n)
+            return False
+        found += [f"{crate}: {a} <-> {b}" for a in graph for b in graph[a] if a < b and reaches(b, a)]
+    return found
+
+
+def test_no_import_cycle_between_modules():
+    sources = {f.relative_to(ROOT).as_posix(): f.read_text(encoding="utf-8")
+               for f in tracked(".") if f.suffix == ".rs"}
+    assert sources, "git ls-files found no Rust sources"
+    found = module_cycles(sources)
+    assert not found, "a module may not import one that imports it:\n" + "\n".join(found)
+    # The check sees a cycle where there is one.
+    probe = {"x/src/a.rs": "use crate::b::B;", "x/src/b/mod.rs": "use crate::c::C;", "x/src/c.rs": ""}
+    assert module_cycles(probe) == []
+    assert module_cycles({**probe, "x/src/c.rs": "crate::a::f();"}) == ["x: a <-> b", "x: b <-> c"]
