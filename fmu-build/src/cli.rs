@@ -28,7 +28,11 @@ toolchain is missing is left out with a warning (linux64 then falls back to a ho
 
 options:
   --preset FILE    package this design-point preset (TOML) instead of the defaults
-  --out FILE       where to write it (default <target>/fmu/aerobot-<preset name>.fmu)
+  --out FILE.fmu   where to write its aerobot FMU (default <target>/fmu/aerobot-<preset name>.fmu)
+  --out DIR        write its whole system into DIR (a directory, or a path not ending in
+                   .fmu), named after the preset file: <name>.fmu, <name>-environment.fmu
+                   (the preset's site), <name>-controller.fmu, <name>-hold.ssp and
+                   <name>-closed-loop.ssp (with <name>-coupled.fmu); docs/system.md
   --skip-cargo     do not run cargo; package the release libraries already built
   --lib PATH       package only this shared library, for this host's platform
                    (implies --skip-cargo)
@@ -232,7 +236,20 @@ pub fn run(args: &[String]) -> Result<(), String> {
         None => build_platforms(&root, &target, &o, PACKAGE, CRATE_NAME)?,
     };
     let sections = doc_sections(&root)?;
+    let package = |text: &str, dir: &Path, source: &str, out: &Path| {
+        let preset = PresetText { text, dir, source };
+        package_preset_text(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
+    };
     match &o.preset {
+        Some(preset) if o.out.as_deref().is_some_and(crate::system::is_system_dir) => {
+            if o.lib.is_some() {
+                return Err("--out DIR builds the environment and controller too: not with --lib".into());
+            }
+            let dir = o.out.as_deref().unwrap_or(&target);
+            crate::system::write(&root, preset, dir, &package, |package, crate_name| {
+                build_platforms(&root, &target, &o, package, crate_name)
+            })?;
+        }
         Some(preset) => {
             let out = match &o.out {
                 Some(out) => out.clone(),
@@ -262,10 +279,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 crate::controller::build(&root, &target, |package, crate_name| {
                     build_platforms(&root, &target, &o, package, crate_name)
                 })?;
-                crate::ssp::write_default_systems(&root, &target, &|text, dir, source, out| {
-                    let preset = PresetText { text, dir, source };
-                    package_preset_text(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
-                })?;
+                crate::ssp::write_default_systems(&root, &target, &package)?;
             }
         }
     }

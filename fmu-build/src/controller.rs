@@ -21,6 +21,12 @@ pub fn doc_file(root: &Path) -> PathBuf {
     root.join("docs").join("controller.md")
 }
 
+/// The documentation's Markdown: [`doc_file`].
+pub fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
+    let doc = doc_file(root);
+    Ok(vec![std::fs::read_to_string(&doc).map_err(|e| format!("{}: {e}", doc.display()))?])
+}
+
 /// The controller FMU: modelDescription.xml and documentation/index.html from the variable
 /// table with the built-in start values (the limits of the model's default aerobot), and
 /// the libraries (by FMI platform folder). No resources: the binary needs none.
@@ -45,9 +51,7 @@ pub fn build(
     build_platforms: impl FnOnce(&str, &str) -> Result<BTreeMap<String, Vec<u8>>, String>,
 ) -> Result<(), String> {
     let binaries = build_platforms(PACKAGE, CRATE_NAME)?;
-    let doc = doc_file(root);
-    let text = std::fs::read_to_string(&doc).map_err(|e| format!("{}: {e}", doc.display()))?;
-    let mut c = contents(binaries, &[text]);
+    let mut c = contents(binaries, &doc_sections(root)?);
     c.extra = crate::reference::extra_files(root, FMU_FILE.trim_end_matches(".fmu"))?;
     let out = target.join("fmu").join(FMU_FILE);
     let size = crate::package::write_fmu(&c, &out)?;

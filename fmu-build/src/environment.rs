@@ -81,6 +81,11 @@ fn design_point(preset: &Preset, text: &str) -> DesignPoint {
     }
 }
 
+/// The documentation's Markdown, [`DOC_FILES`] in order.
+pub fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
+    DOC_FILES.iter().map(|f| std::fs::read_to_string(root.join(f)).map_err(|e| format!("{f}: {e}"))).collect()
+}
+
 /// Writes the environment FMUs of [`DEFAULT_BUILDS`] into `<target>/fmu/` with these
 /// libraries and their reference results ([`crate::reference`]); returns a line per FMU
 /// written.
@@ -89,10 +94,7 @@ pub fn package_all(
     target: &Path,
     binaries: &BTreeMap<String, Vec<u8>>,
 ) -> Result<Vec<String>, String> {
-    let sections = DOC_FILES
-        .iter()
-        .map(|f| std::fs::read_to_string(root.join(f)).map_err(|e| format!("{f}: {e}")))
-        .collect::<Result<Vec<_>, _>>()?;
+    let sections = doc_sections(root)?;
     let mut lines = Vec::new();
     for (preset, file) in DEFAULT_BUILDS {
         let text = match preset {

@@ -13,6 +13,7 @@
 //! - [`aerobot`]: the aerobot's presets, docs and contents;
 //! - [`controller`]: the altitude-hold controller's FMU;
 //! - [`ssp`]: SSP 1.0 systems of the FMUs (SystemStructure.ssd, FMUs inside);
+//! - [`system`]: a design point's whole system (`--preset my.toml --out DIR`);
 //! - [`environment`]: the environment FMUs (`environment.fmu`, `environment-venus.fmu`);
 //! - [`bake`]: the preset's shape table, shipped in `resources/`;
 //! - [`reference`]: the reference results each default FMU carries in `extra/` (FMI-LS-REF);
@@ -28,3 +29,4 @@ pub mod package;
 pub mod platform;
 pub mod reference;
 pub mod ssp;
+pub mod system;

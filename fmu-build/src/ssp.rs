@@ -382,6 +382,8 @@ pub struct Flight {
     /// The environment FMU of this planet in `<target>/fmu/` and its planet item.
     pub environment_fmu: &'static str,
     pub planet: &'static str,
+    /// The controller FMU in `<target>/fmu/`.
+    pub controller_fmu: &'static str,
     pub deadband: f64,
     pub lead_time: f64,
     pub z_target: f64,
@@ -404,6 +406,7 @@ pub const FLIGHTS: &[Flight] = &[
         aerobot_fmu: "aerobot.fmu",
         environment_fmu: "environment.fmu",
         planet: "Earth",
+        controller_fmu: crate::controller::FMU_FILE,
         deadband: 100.0,
         lead_time: 600.0,
         // Released at 19:45 UTC, 7 h after the preset's sunrise (about 11.7 h local solar
@@ -419,6 +422,7 @@ pub const FLIGHTS: &[Flight] = &[
         aerobot_fmu: "aerobot-venus.fmu",
         environment_fmu: "environment-venus.fmu",
         planet: "Venus",
+        controller_fmu: crate::controller::FMU_FILE,
         deadband: 500.0,
         lead_time: 1200.0,
         z_target: 57000.0,
@@ -433,7 +437,7 @@ fn controller_component(fmu_dir: &Path, flight: &Flight, aerobot: &aerobot_physi
     let limits = controller_physics::Params::for_aerobot(aerobot);
     Component {
         name: "controller",
-        fmu: fmu_dir.join(crate::controller::FMU_FILE),
+        fmu: fmu_dir.join(flight.controller_fmu),
         bindings: vec![
             ("deadband", ParamValue::Real(flight.deadband)),
             ("lead_time", ParamValue::Real(flight.lead_time)),
@@ -585,7 +589,7 @@ fn read_preset(root: &Path, flight: &Flight) -> Result<aerobot_variables::Preset
 }
 
 /// System names are few and live for the whole run.
-fn leak(s: String) -> &'static str {
+pub(crate) fn leak(s: String) -> &'static str {
     Box::leak(s.into_boxed_str())
 }
 
@@ -598,44 +602,57 @@ pub type PackageAerobot<'a> = dyn Fn(&str, &Path, &str, &Path) -> Result<(), Str
 /// `<target>/ssp/<flight>-closed-loop.ssp` with its coupled aerobot FMU (packaged by
 /// `package` into `<target>/ssp/fmu/`).
 pub fn write_default_systems(root: &Path, target: &Path, package: &PackageAerobot) -> Result<(), String> {
-    let fmu_dir = target.join("fmu");
-    let ssp_dir = target.join("ssp");
+    let (fmu_dir, ssp_dir) = (target.join("fmu"), target.join("ssp"));
     for flight in FLIGHTS {
-        let mut systems = vec![hold_system(root, &fmu_dir, flight)?];
-        let env = fmu_dir.join(flight.environment_fmu);
-        if !env.is_file() {
-            eprintln!(
-                "fmu-build: warning: no {}: {}-closed-loop.ssp is not written",
-                env.display(),
-                flight.name
-            );
-        } else if aerobot_variables::entry("environment").is_none() {
-            eprintln!(
-                "fmu-build: warning: the aerobot has no parameter `environment` (its source of radiation and \
-                 winds): {}-closed-loop.ssp is not written",
-                flight.name
-            );
-        } else {
-            let stem = flight.aerobot_fmu.trim_end_matches(".fmu");
-            let coupled = ssp_dir.join("fmu").join(format!("{stem}-coupled.fmu"));
-            let preset = root.join(flight.preset);
-            let docs = preset.parent().unwrap_or(root);
-            let source = format!("{} (coupled)", preset.display());
-            package(&coupled_preset(root, flight)?, docs, &source, &coupled)?;
-            systems.push(closed_loop_system(root, &fmu_dir, &coupled, flight)?);
-        }
-        for s in systems {
-            let out = ssp_dir.join(format!("{}.ssp", s.name));
-            let size = write_ssp(&s, &out)?;
-            println!(
-                "wrote {} ({size} bytes; {} components, {} connections)",
-                out.display(),
-                s.components.len(),
-                s.connections.len()
-            );
-        }
+        write_systems(root, &fmu_dir, &ssp_dir, &ssp_dir.join("fmu"), flight, package)?;
     }
     Ok(())
+}
+
+/// Writes the systems of one flight whose FMUs are in `fmu_dir`: `<ssp_dir>/<flight>-hold.ssp`
+/// and, when its environment FMU exists and the aerobot has the `environment` source
+/// parameter, `<ssp_dir>/<flight>-closed-loop.ssp` with its coupled aerobot FMU (packaged by
+/// `package` into `coupled_dir`). Returns the systems' files.
+pub fn write_systems(
+    root: &Path,
+    fmu_dir: &Path,
+    ssp_dir: &Path,
+    coupled_dir: &Path,
+    flight: &Flight,
+    package: &PackageAerobot,
+) -> Result<Vec<PathBuf>, String> {
+    let mut systems = vec![hold_system(root, fmu_dir, flight)?];
+    let env = fmu_dir.join(flight.environment_fmu);
+    if !env.is_file() {
+        eprintln!("fmu-build: warning: no {}: {}-closed-loop.ssp is not written", env.display(), flight.name);
+    } else if aerobot_variables::entry("environment").is_none() {
+        eprintln!(
+            "fmu-build: warning: the aerobot has no parameter `environment` (its source of radiation and \
+             winds): {}-closed-loop.ssp is not written",
+            flight.name
+        );
+    } else {
+        let stem = flight.aerobot_fmu.trim_end_matches(".fmu");
+        let coupled = coupled_dir.join(format!("{stem}-coupled.fmu"));
+        let preset = root.join(flight.preset);
+        let docs = preset.parent().unwrap_or(root);
+        let source = format!("{} (coupled)", preset.display());
+        package(&coupled_preset(root, flight)?, docs, &source, &coupled)?;
+        systems.push(closed_loop_system(root, fmu_dir, &coupled, flight)?);
+    }
+    let mut written = Vec::new();
+    for s in systems {
+        let out = ssp_dir.join(format!("{}.ssp", s.name));
+        let size = write_ssp(&s, &out)?;
+        println!(
+            "wrote {} ({size} bytes; {} components, {} connections)",
+            out.display(),
+            s.components.len(),
+            s.connections.len()
+        );
+        written.push(out);
+    }
+    Ok(written)
 }
 
 #[cfg(test)]
