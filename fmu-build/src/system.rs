@@ -146,3 +146,30 @@ pub fn write(
     written.extend(write_systems(root, dir, dir, dir, &flight, package)?);
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_fmu_path_is_one_fmu_and_anything_else_a_system() {
+        assert!(!is_system_dir(Path::new("out/my.fmu")));
+        assert!(is_system_dir(Path::new("out/my-design")));
+        assert!(is_system_dir(&std::env::temp_dir()));
+    }
+
+    #[test]
+    fn the_environment_is_the_presets_site_and_release_point() {
+        let text = testkit::preset_text("venus");
+        let p = aerobot_variables::parse_preset(&text).unwrap();
+        let env = environment_preset(&p);
+        assert_eq!(env.values.params, Site { lon0: 0.0, ..p.values.params.site.clone() });
+        assert_eq!((env.values.inputs.z, env.values.inputs.lat), (p.values.params.z0, p.values.params.lat0));
+        let back = environment_variables::parse_preset(&environment_preset_text(&env, "venus").unwrap());
+        assert_eq!(back.unwrap(), env);
+        let mut bad = env.clone();
+        bad.values.params.start_utc = "yesterday".into();
+        let e = environment_preset_text(&bad, "bad.toml").unwrap_err();
+        assert!(e.contains("bad.toml") && e.contains("start_utc") && e.contains("yesterday"), "{e}");
+    }
+}
