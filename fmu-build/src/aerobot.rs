@@ -10,6 +10,7 @@ use model_description::Causality;
 
 use crate::docs::{index_html, start_text, DesignPoint};
 use crate::package::FmuContents;
+use crate::references::Document;
 
 /// The FMUs `fmu-build` writes with no arguments: preset (relative to the repository
 /// root) -> file name in `<target>/fmu/`.
@@ -22,7 +23,8 @@ pub const PACKAGE: &str = "aerobot-fmu";
 pub const CRATE_NAME: &str = "aerobot";
 
 /// Where the model documentation lives: `docs/model.md`, then the section files
-/// `docs/model-*.md` in name order.
+/// `docs/model-*.md` in name order, then `docs/environment.md`: the built-in environment
+/// the aerobot flies in, which the model text cites throughout.
 pub fn model_doc_files(root: &Path) -> Vec<PathBuf> {
     let docs = root.join("docs");
     let mut files = Vec::new();
@@ -43,6 +45,7 @@ pub fn model_doc_files(root: &Path) -> Vec<PathBuf> {
         .unwrap_or_default();
     sections.sort();
     files.extend(sections);
+    files.extend(Some(docs.join("environment.md")).filter(|f| f.is_file()));
     files
 }
 
@@ -53,7 +56,7 @@ pub fn model_doc_files(root: &Path) -> Vec<PathBuf> {
 pub fn contents(
     preset_text: &str,
     binaries: BTreeMap<String, Vec<u8>>,
-    doc_sections: &[String],
+    doc_sections: &[Document],
 ) -> Result<FmuContents, String> {
     let preset = parse_preset(preset_text)?;
     let md = preset_description(&preset);

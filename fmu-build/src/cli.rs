@@ -8,6 +8,7 @@ use crate::aerobot::{contents, model_doc_files, CRATE_NAME, DEFAULT_BUILDS, PACK
 use crate::environment;
 use crate::package::{platform, write_fmu_reporting};
 use crate::platform::{BuildError, GLIBC_BASELINE, LINUX64, PLATFORMS};
+use crate::references::Document;
 
 pub const USAGE: &str = "\
 fmu-build: builds the aerobot cdylib and packages FMI 2.0 Co-Simulation FMUs
@@ -140,12 +141,12 @@ fn read_text(path: &Path) -> Result<String, String> {
 }
 
 /// The model documentation sections (Markdown), warning when there are none.
-fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
+fn doc_sections(root: &Path) -> Result<Vec<Document>, String> {
     let files = model_doc_files(root);
     if files.is_empty() {
         eprintln!("fmu-build: warning: no docs/model.md; the documentation has only the variable table");
     }
-    files.iter().map(|f| read_text(f)).collect()
+    files.iter().map(|f| Document::read(f)).collect()
 }
 
 /// A preset file's text, the folder its documents are relative to, and its name in
@@ -162,7 +163,7 @@ pub fn package_preset(
     preset: &Path,
     binaries: &BTreeMap<String, Vec<u8>>,
     out: &Path,
-    sections: &[String],
+    sections: &[Document],
     extra: BTreeMap<String, Vec<u8>>,
 ) -> Result<String, String> {
     let text = read_text(preset)?;
@@ -176,7 +177,7 @@ pub fn package_preset_text(
     p: &PresetText,
     binaries: &BTreeMap<String, Vec<u8>>,
     out: &Path,
-    sections: &[String],
+    sections: &[Document],
     extra: BTreeMap<String, Vec<u8>>,
 ) -> Result<String, String> {
     let PresetText { text, dir, source } = *p;
@@ -189,8 +190,10 @@ pub fn package_preset_text(
         .map_err(|e| format!("{source}: {e}"))?;
     let mut sections = sections.to_vec();
     for doc in &parsed.documentation {
-        sections
-            .push(read_text(&dir.join(doc)).map_err(|e| format!("{doc} (documentation of {source}): {e}"))?);
+        let markdown =
+            read_text(&dir.join(doc)).map_err(|e| format!("{doc} (documentation of {source}): {e}"))?;
+        let file = Path::new(doc).file_name().and_then(|n| n.to_str()).unwrap_or(doc);
+        sections.push(Document::new(file, &markdown));
     }
     let mut c = contents(text, binaries.clone(), &sections).map_err(|e| format!("{source}: {e}"))?;
     let table = crate::bake::shape_table(text).map_err(|e| format!("{source}: {e}"))?;

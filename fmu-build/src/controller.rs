@@ -8,6 +8,7 @@ use controller_physics::Values;
 
 use crate::docs::index_html;
 use crate::package::FmuContents;
+use crate::references::Document;
 
 /// The cargo package of the controller's shared library and its `[lib]` name.
 pub const PACKAGE: &str = "controller-fmu";
@@ -22,15 +23,14 @@ pub fn doc_file(root: &Path) -> PathBuf {
 }
 
 /// The documentation's Markdown: [`doc_file`].
-pub fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
-    let doc = doc_file(root);
-    Ok(vec![std::fs::read_to_string(&doc).map_err(|e| format!("{}: {e}", doc.display()))?])
+pub fn doc_sections(root: &Path) -> Result<Vec<Document>, String> {
+    Ok(vec![Document::read(&doc_file(root))?])
 }
 
 /// The controller FMU: modelDescription.xml and documentation/index.html from the variable
 /// table with the built-in start values (the limits of the model's default aerobot), and
 /// the libraries (by FMI platform folder). No resources: the binary needs none.
-pub fn contents(binaries: BTreeMap<String, Vec<u8>>, doc_sections: &[String]) -> FmuContents {
+pub fn contents(binaries: BTreeMap<String, Vec<u8>>, doc_sections: &[Document]) -> FmuContents {
     let md = controller_variables::description(&Values::default());
     let html = index_html(&md, None, doc_sections);
     FmuContents {

@@ -14,6 +14,7 @@ use model_description::Causality;
 
 use crate::docs::{index_html, start_text, DesignPoint};
 use crate::package::{write_fmu_reporting, FmuContents};
+use crate::references::Document;
 
 /// The FMUs written with no arguments: preset (relative to the repository root; `None` for
 /// the built-in defaults) -> file name in `<target>/fmu/`.
@@ -33,7 +34,7 @@ pub const DOC_FILES: &[&str] = &["docs/environment.md", "docs/environment-fmu.md
 pub fn contents(
     preset_text: Option<&str>,
     binaries: BTreeMap<String, Vec<u8>>,
-    doc_sections: &[String],
+    doc_sections: &[Document],
 ) -> Result<FmuContents, String> {
     let preset = match preset_text {
         Some(text) => parse_preset(text)?,
@@ -82,8 +83,8 @@ fn design_point(preset: &Preset, text: &str) -> DesignPoint {
 }
 
 /// The documentation's Markdown, [`DOC_FILES`] in order.
-pub fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
-    DOC_FILES.iter().map(|f| std::fs::read_to_string(root.join(f)).map_err(|e| format!("{f}: {e}"))).collect()
+pub fn doc_sections(root: &Path) -> Result<Vec<Document>, String> {
+    DOC_FILES.iter().map(|f| Document::read(&root.join(f))).collect()
 }
 
 /// Writes the environment FMUs of [`DEFAULT_BUILDS`] into `<target>/fmu/` with these

@@ -9,7 +9,8 @@
 //!   resources);
 //! - [`platform`]: the platforms each FMU carries (linux64 on a glibc 2.17 baseline, win64),
 //!   their cross builds and the checks of each binary (ELF symbol versions, PE exports);
-//! - [`docs`]: documentation/index.html (Markdown model docs + the variable table);
+//! - [`docs`]: documentation/index.html (Markdown model docs + the variable table), with
+//!   [`references`] (the docs' file names made page anchors) and [`coupling`] (the recipe);
 //! - [`aerobot`]: the aerobot's presets, docs and contents;
 //! - [`controller`]: the altitude-hold controller's FMU;
 //! - [`ssp`]: SSP 1.0 systems of the FMUs (SystemStructure.ssd, FMUs inside);
@@ -23,10 +24,12 @@ pub mod aerobot;
 pub mod bake;
 pub mod cli;
 pub mod controller;
+pub mod coupling;
 pub mod docs;
 pub mod environment;
 pub mod package;
 pub mod platform;
 pub mod reference;
+pub mod references;
 pub mod ssp;
 pub mod system;

@@ -455,6 +455,15 @@ fn loop_connections() -> Vec<Connection> {
     c
 }
 
+/// Every connection of the closed loop: the aerobot-controller loop, then the environment's.
+pub fn closed_loop_connections() -> Vec<Connection> {
+    let mut connections = loop_connections();
+    connections
+        .extend(ENVIRONMENT_TO_AEROBOT.iter().map(|(e, a)| connect(("environment", e), ("aerobot", a))));
+    connections.extend(AEROBOT_TO_ENVIRONMENT.iter().map(|v| connect(("aerobot", v), ("environment", v))));
+    connections
+}
+
 /// The altitude-hold system of a flight with the aerobot's own environment (its built-in
 /// atmosphere and the constant radiation inputs of its preset): aerobot + controller.
 pub fn hold_system(root: &Path, fmu_dir: &Path, flight: &Flight) -> Result<System, String> {
@@ -494,10 +503,7 @@ pub fn closed_loop_system(
     let p = &preset.values.params;
     check_planet(&fmu_dir.join(flight.environment_fmu), flight)?;
     let release = release_binding(flight, p)?;
-    let mut connections = loop_connections();
-    connections
-        .extend(ENVIRONMENT_TO_AEROBOT.iter().map(|(e, a)| connect(("environment", e), ("aerobot", a))));
-    connections.extend(AEROBOT_TO_ENVIRONMENT.iter().map(|v| connect(("aerobot", v), ("environment", v))));
+    let connections = closed_loop_connections();
     Ok(System {
         name: leak(format!("{}-closed-loop", flight.name)),
         description: format!(

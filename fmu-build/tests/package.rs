@@ -9,6 +9,7 @@ use aerobot_variables as aerobot;
 use fmu_build::aerobot::contents;
 use fmu_build::cli::{parse_args, run, Options};
 use fmu_build::package::{archive_files, missing_symbols, zip_bytes, REQUIRED_SYMBOLS};
+use fmu_build::references::Document;
 
 fn fake_library() -> Vec<u8> {
     // A 64-bit little-endian ELF header with no sections (so no symbol versions needed),
@@ -47,7 +48,7 @@ fn unzip(bytes: &[u8]) -> BTreeMap<String, (Vec<u8>, Option<u32>, zip::DateTime)
 
 #[test]
 fn archive_has_the_fmi_layout() {
-    let docs = vec!["# Model\n\nThe ZP gas: $m c_p dT/dt = q$.\n".to_string()];
+    let docs = [Document::new("model.md", "# Model\n\nThe ZP gas: $m c_p dT/dt = q$.\n")];
     let c = contents(&testkit::preset_text("nevada"), linux64(fake_library()), &docs).unwrap();
     let files = archive_files(&c).unwrap();
     let names: Vec<&str> = files.keys().map(|s| s.as_str()).collect();
@@ -102,10 +103,20 @@ fn venus_docs_list_the_design_differences() {
 
 #[test]
 fn zip_is_reproducible_sorted_and_fixed() {
-    let c = contents(&testkit::preset_text("venus"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
+    let c = contents(
+        &testkit::preset_text("venus"),
+        linux64(fake_library()),
+        &[Document::new("doc.md", "# Doc\n")],
+    )
+    .unwrap();
     let a = zip_bytes(&archive_files(&c).unwrap()).unwrap();
     // Rebuild everything from scratch: same bytes.
-    let c2 = contents(&testkit::preset_text("venus"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
+    let c2 = contents(
+        &testkit::preset_text("venus"),
+        linux64(fake_library()),
+        &[Document::new("doc.md", "# Doc\n")],
+    )
+    .unwrap();
     let b = zip_bytes(&archive_files(&c2).unwrap()).unwrap();
     assert_eq!(a, b, "byte-identical archives");
 
@@ -125,7 +136,12 @@ fn zip_is_reproducible_sorted_and_fixed() {
         assert_eq!(mode.unwrap() & 0o777, expected, "{name}");
     }
     // A different input gives a different archive (the test can fail).
-    let c3 = contents(&testkit::preset_text("nevada"), linux64(fake_library()), &["# Doc\n".into()]).unwrap();
+    let c3 = contents(
+        &testkit::preset_text("nevada"),
+        linux64(fake_library()),
+        &[Document::new("doc.md", "# Doc\n")],
+    )
+    .unwrap();
     assert_ne!(zip_bytes(&archive_files(&c3).unwrap()).unwrap(), a);
 }
 
