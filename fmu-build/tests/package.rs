@@ -103,21 +103,14 @@ fn venus_docs_list_the_design_differences() {
 
 #[test]
 fn zip_is_reproducible_sorted_and_fixed() {
-    let c = contents(
-        &testkit::preset_text("venus"),
-        linux64(fake_library()),
-        &[Document::new("doc.md", "# Doc\n")],
-    )
-    .unwrap();
-    let a = zip_bytes(&archive_files(&c).unwrap()).unwrap();
+    let archive_of = |preset: &str| {
+        let docs = [Document::new("doc.md", "# Doc\n")];
+        let c = contents(&testkit::preset_text(preset), linux64(fake_library()), &docs).unwrap();
+        zip_bytes(&archive_files(&c).unwrap()).unwrap()
+    };
+    let a = archive_of("venus");
     // Rebuild everything from scratch: same bytes.
-    let c2 = contents(
-        &testkit::preset_text("venus"),
-        linux64(fake_library()),
-        &[Document::new("doc.md", "# Doc\n")],
-    )
-    .unwrap();
-    let b = zip_bytes(&archive_files(&c2).unwrap()).unwrap();
+    let b = archive_of("venus");
     assert_eq!(a, b, "byte-identical archives");
 
     let mut archive = zip::ZipArchive::new(std::io::Cursor::new(&a)).unwrap();
@@ -136,13 +129,7 @@ fn zip_is_reproducible_sorted_and_fixed() {
         assert_eq!(mode.unwrap() & 0o777, expected, "{name}");
     }
     // A different input gives a different archive (the test can fail).
-    let c3 = contents(
-        &testkit::preset_text("nevada"),
-        linux64(fake_library()),
-        &[Document::new("doc.md", "# Doc\n")],
-    )
-    .unwrap();
-    assert_ne!(zip_bytes(&archive_files(&c3).unwrap()).unwrap(), a);
+    assert_ne!(archive_of("nevada"), a);
 }
 
 #[test]
