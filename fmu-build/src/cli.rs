@@ -8,6 +8,7 @@ use crate::aerobot::{contents, model_doc_files, CRATE_NAME, DEFAULT_BUILDS, PACK
 use crate::environment;
 use crate::package::{platform, write_fmu_reporting};
 use crate::platform::{BuildError, GLIBC_BASELINE, LINUX64, PLATFORMS};
+use crate::references::Document;
 
 pub const USAGE: &str = "\
 fmu-build: builds the aerobot cdylib and packages FMI 2.0 Co-Simulation FMUs
@@ -28,7 +29,11 @@ toolchain is missing is left out with a warning (linux64 then falls back to a ho
 
 options:
   --preset FILE    package this design-point preset (TOML) instead of the defaults
-  --out FILE       where to write it (default <target>/fmu/aerobot-<preset name>.fmu)
+  --out FILE.fmu   where to write its aerobot FMU (default <target>/fmu/aerobot-<preset name>.fmu)
+  --out DIR        write its whole system into DIR (a directory, or a path not ending in
+                   .fmu), named after the preset file: <name>.fmu, <name>-environment.fmu
+                   (the preset's site), <name>-controller.fmu, <name>-hold.ssp and
+                   <name>-closed-loop.ssp (with <name>-coupled.fmu); docs/system.md
   --skip-cargo     do not run cargo; package the dist-profile libraries already built
   --lib PATH       package only this shared library, for this host's platform
                    (implies --skip-cargo)
@@ -136,12 +141,12 @@ fn read_text(path: &Path) -> Result<String, String> {
 }
 
 /// The model documentation sections (Markdown), warning when there are none.
-fn doc_sections(root: &Path) -> Result<Vec<String>, String> {
+fn doc_sections(root: &Path) -> Result<Vec<Document>, String> {
     let files = model_doc_files(root);
     if files.is_empty() {
         eprintln!("fmu-build: warning: no docs/model.md; the documentation has only the variable table");
     }
-    files.iter().map(|f| read_text(f)).collect()
+    files.iter().map(|f| Document::read(f)).collect()
 }
 
 /// A preset file's text, the folder its documents are relative to, and its name in
@@ -158,7 +163,7 @@ pub fn package_preset(
     preset: &Path,
     binaries: &BTreeMap<String, Vec<u8>>,
     out: &Path,
-    sections: &[String],
+    sections: &[Document],
     extra: BTreeMap<String, Vec<u8>>,
 ) -> Result<String, String> {
     let text = read_text(preset)?;
@@ -172,7 +177,7 @@ pub fn package_preset_text(
     p: &PresetText,
     binaries: &BTreeMap<String, Vec<u8>>,
     out: &Path,
-    sections: &[String],
+    sections: &[Document],
     extra: BTreeMap<String, Vec<u8>>,
 ) -> Result<String, String> {
     let PresetText { text, dir, source } = *p;
@@ -185,8 +190,10 @@ pub fn package_preset_text(
         .map_err(|e| format!("{source}: {e}"))?;
     let mut sections = sections.to_vec();
     for doc in &parsed.documentation {
-        sections
-            .push(read_text(&dir.join(doc)).map_err(|e| format!("{doc} (documentation of {source}): {e}"))?);
+        let markdown =
+            read_text(&dir.join(doc)).map_err(|e| format!("{doc} (documentation of {source}): {e}"))?;
+        let file = Path::new(doc).file_name().and_then(|n| n.to_str()).unwrap_or(doc);
+        sections.push(Document::new(file, &markdown));
     }
     let mut c = contents(text, binaries.clone(), &sections).map_err(|e| format!("{source}: {e}"))?;
     let table = crate::bake::shape_table(text).map_err(|e| format!("{source}: {e}"))?;
@@ -232,7 +239,20 @@ pub fn run(args: &[String]) -> Result<(), String> {
         None => build_platforms(&root, &target, &o, PACKAGE, CRATE_NAME)?,
     };
     let sections = doc_sections(&root)?;
+    let package = |text: &str, dir: &Path, source: &str, out: &Path| {
+        let preset = PresetText { text, dir, source };
+        package_preset_text(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
+    };
     match &o.preset {
+        Some(preset) if o.out.as_deref().is_some_and(crate::system::is_system_dir) => {
+            if o.lib.is_some() {
+                return Err("--out DIR builds the environment and controller too: not with --lib".into());
+            }
+            let dir = o.out.as_deref().unwrap_or(&target);
+            crate::system::write(&root, preset, dir, &package, |package, crate_name| {
+                build_platforms(&root, &target, &o, package, crate_name)
+            })?;
+        }
         Some(preset) => {
             let out = match &o.out {
                 Some(out) => out.clone(),
@@ -262,10 +282,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 crate::controller::build(&root, &target, |package, crate_name| {
                     build_platforms(&root, &target, &o, package, crate_name)
                 })?;
-                crate::ssp::write_default_systems(&root, &target, &|text, dir, source, out| {
-                    let preset = PresetText { text, dir, source };
-                    package_preset_text(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
-                })?;
+                crate::ssp::write_default_systems(&root, &target, &package)?;
             }
         }
     }

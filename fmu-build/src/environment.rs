@@ -14,6 +14,7 @@ use model_description::Causality;
 
 use crate::docs::{index_html, start_text, DesignPoint};
 use crate::package::{write_fmu_reporting, FmuContents};
+use crate::references::Document;
 
 /// The FMUs written with no arguments: preset (relative to the repository root; `None` for
 /// the built-in defaults) -> file name in `<target>/fmu/`.
@@ -33,7 +34,7 @@ pub const DOC_FILES: &[&str] = &["docs/environment.md", "docs/environment-fmu.md
 pub fn contents(
     preset_text: Option<&str>,
     binaries: BTreeMap<String, Vec<u8>>,
-    doc_sections: &[String],
+    doc_sections: &[Document],
 ) -> Result<FmuContents, String> {
     let preset = match preset_text {
         Some(text) => parse_preset(text)?,
@@ -81,6 +82,11 @@ fn design_point(preset: &Preset, text: &str) -> DesignPoint {
     }
 }
 
+/// The documentation's Markdown, [`DOC_FILES`] in order.
+pub fn doc_sections(root: &Path) -> Result<Vec<Document>, String> {
+    DOC_FILES.iter().map(|f| Document::read(&root.join(f))).collect()
+}
+
 /// Writes the environment FMUs of [`DEFAULT_BUILDS`] into `<target>/fmu/` with these
 /// libraries and their reference results ([`crate::reference`]); returns a line per FMU
 /// written.
@@ -89,10 +95,7 @@ pub fn package_all(
     target: &Path,
     binaries: &BTreeMap<String, Vec<u8>>,
 ) -> Result<Vec<String>, String> {
-    let sections = DOC_FILES
-        .iter()
-        .map(|f| std::fs::read_to_string(root.join(f)).map_err(|e| format!("{f}: {e}")))
-        .collect::<Result<Vec<_>, _>>()?;
+    let sections = doc_sections(root)?;
     let mut lines = Vec::new();
     for (preset, file) in DEFAULT_BUILDS {
         let text = match preset {
