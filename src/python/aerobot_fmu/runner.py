@@ -1,16 +1,18 @@
-"""Runs of the Nevada flight for the campaign scripts (monte_carlo, calibrate, sensitivity).
+"""Runs of the Nevada flight for the campaigns (Monte Carlo, sensitivity, calibration).
 
-One place for what the three scripts share: the uncertain parameters and their sampling
+One place for what the three share: the uncertain parameters and their sampling
 distributions (justified in examples/README.md), the flight that is run, and a per-process
 cache that extracts the FMU once and instantiates it once, then reuses the instance with
 fmi2Reset for every run (FMI 2.0 section 2.1.6: reset returns the instance to the state it
 had after fmi2Instantiate, so start values and initialization are done anew each run).
 
 A run returns the trajectory (time, altitude, SP gauge, SP absolute pressure) at every
-communication point, or raises `RunError` with the FMU's own error message. Dask ships
-this module to its workers (`Client.upload_file`), so that the cache lives in the worker
-process and survives from task to task.
+communication point, or raises `RunError` with the FMU's own error message (`Burst`, with
+the trajectory flown, when the SP burst ended the flight). The cache lives in the Dask
+worker process and survives from task to task.
 """
+
+from __future__ import annotations
 
 import ctypes
 import hashlib
@@ -19,15 +21,19 @@ import os
 import pathlib
 import tempfile
 import threading
+from typing import Any, Mapping, Sequence
 
 import numpy as np
+
+Trajectory = dict[str, np.ndarray]
+Row = dict[str, Any]
 
 # --- the uncertain parameters ---------------------------------------------------------------
 #
 # name: FMU variable; kind: "normal" (absolute sd) or "lognormal" (sd of ln); every draw is
 # truncated at +-2 sd (a measured quantity is never off by more than its stated bound).
 # The centre is the FMU's own start value (the design point), read from the FMU.
-UNCERTAIN = {
+UNCERTAIN: dict[str, dict[str, Any]] = {
     # Free lift: the paper (Section IV) reports measurement uncertainties "of order 300 g"
     # in the groundwinds; 2 sd = 300 g.
     "free_lift0": {"kind": "normal", "sd": 0.15, "unit": "kg"},
@@ -49,7 +55,7 @@ UNCERTAIN = {
 TRUNCATE_SD = 2.0
 
 
-def nominal_values(fmu_path):
+def nominal_values(fmu_path: str | os.PathLike[str]) -> dict[str, float]:
     """The FMU's start values of the uncertain parameters (and of every Real parameter)."""
     from fmpy import read_model_description
 
@@ -61,7 +67,7 @@ def nominal_values(fmu_path):
     }
 
 
-def bounds(name, centre, n_sd=1.0):
+def bounds(name: str, centre: float, n_sd: float = 1.0) -> tuple[float, float]:
     """The value n_sd standard deviations below and above `centre` for parameter `name`."""
     spec = UNCERTAIN[name]
     if spec["kind"] == "normal":
@@ -69,7 +75,7 @@ def bounds(name, centre, n_sd=1.0):
     return centre * math.exp(-n_sd * spec["sd"]), centre * math.exp(n_sd * spec["sd"])
 
 
-def sample(rng, nominal, n):
+def sample(rng: np.random.Generator, nominal: Mapping[str, float], n: int) -> dict[str, np.ndarray]:
     """n draws of every uncertain parameter, as a dict of arrays (truncated at +-2 sd)."""
     out = {}
     for name, spec in UNCERTAIN.items():
@@ -88,7 +94,7 @@ def sample(rng, nominal, n):
 FLOAT_WINDOW = 1800.0  # s: the float altitude is the mean altitude over the last 30 min
 
 
-def flight_metrics(traj, float_window=FLOAT_WINDOW):
+def flight_metrics(traj: Trajectory, float_window: float = FLOAT_WINDOW) -> dict[str, float]:
     """Ceiling (max altitude), float altitude (mean over the last `float_window` s, or the
     whole flight if shorter) and the maximum SP gauge pressure of one trajectory."""
     t, z = traj["time"], traj["z"]
@@ -104,19 +110,29 @@ class RunError(Exception):
     """A run that failed in the FMU; the message is the FMU's own (from its logger)."""
 
 
+class Burst(RunError):
+    """The SP burst ended the flight (the FMU's terminal event, fmi2Discard with
+    fmi2Terminated): `t` is the burst time, `trajectory` the flight up to it."""
+
+    def __init__(self, message: str, t: float, trajectory: Trajectory) -> None:
+        super().__init__(message)
+        self.t = t
+        self.trajectory = trajectory
+
+
 _cache = threading.local()  # per worker thread: one FMU instance is not thread-safe
 _unzip = {}  # digest -> unzip directory, per process
 _unzip_lock = threading.Lock()
 
 
-def _digest(data):
+def _digest(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()[:16]
 
 
 class _Runner:
     """One extracted FMU and one instance of it, reused with fmi2Reset."""
 
-    def __init__(self, unzipdir):
+    def __init__(self, unzipdir: str) -> None:
         from fmpy import read_model_description
         from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
         from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
@@ -127,7 +143,7 @@ class _Runner:
         self.messages = []
 
         def logger(_env, _name, status, _category, message):
-            if status >= 3:  # fmi2Error, fmi2Fatal: what the run's status column reports
+            if status >= 2:  # fmi2Discard, fmi2Error, fmi2Fatal: what the run's status column reports
                 self.messages.append(message.decode("utf-8", "replace"))
 
         cb = fmi2CallbackFunctions()
@@ -154,7 +170,7 @@ class _Runner:
         self.fresh = True
         self.vr_out = [self.var[n].valueReference for n in ("z", "dP_SP", "P_SP")]
 
-    def _reinstantiate(self):
+    def _reinstantiate(self) -> None:
         try:
             self.fmu.freeInstance()
         except Exception:  # noqa: BLE001 - the instance is being replaced anyway
@@ -163,7 +179,7 @@ class _Runner:
         self.instantiations += 1
         self.fresh = True
 
-    def run(self, params, stop_time, step):
+    def run(self, params: Mapping[str, float], stop_time: float, step: float) -> Trajectory:
         for name, value in params.items():
             if name not in self.var:
                 raise RunError(f"unknown FMU variable {name!r}")
@@ -180,7 +196,7 @@ class _Runner:
         fmu = self.fmu
         n = int(round(stop_time / step))
         out = np.empty((n + 1, 3))
-        t = 0.0
+        t, k = 0.0, 0
         try:
             fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
             vrs = [self.var[k].valueReference for k in params]
@@ -194,15 +210,29 @@ class _Runner:
                 out[k + 1] = fmu.getReal(self.vr_out)
         except Exception as e:  # noqa: BLE001 - the FMU's message is the useful part
             why = "; ".join(self.messages) or str(e)
+            if self._burst():
+                t_burst = self.fmu.getRealStatus(2)  # fmi2LastSuccessfulTime: the burst
+                raise Burst(why, t_burst, self._trajectory(out[:k + 1], step)) from None
             raise RunError(f"t = {t:g} s: {why}") from None
-        return {"time": np.arange(n + 1) * step, "z": out[:, 0], "dP_SP": out[:, 1],
-                "P_SP": out[:, 2]}
+        return self._trajectory(out, step)
+
+    def _burst(self) -> bool:
+        try:
+            return bool(self.fmu.getBoolean([self.var["sp_burst"].valueReference])[0])
+        except Exception:  # noqa: BLE001 - an FMU in error answers nothing: not a burst
+            return False
+
+    @staticmethod
+    def _trajectory(out: np.ndarray, step: float) -> Trajectory:
+        return {"time": np.arange(len(out)) * step, "z": out[:, 0], "dP_SP": out[:, 1], "P_SP": out[:, 2]}
 
 
-def _runner_for(fmu_bytes=None, fmu_path=None):
+def _runner_for(fmu_bytes: bytes | None = None, fmu_path: str | os.PathLike[str] | None = None) -> _Runner:
     """This thread's runner for the FMU given by its bytes (a Dask cluster whose workers
     may not see the client's files) or by its path; extracted once per process."""
     if fmu_bytes is None:
+        if fmu_path is None:
+            raise ValueError("give fmu_bytes or fmu_path")
         fmu_bytes = pathlib.Path(fmu_path).read_bytes()
     key = _digest(fmu_bytes)
     runners = getattr(_cache, "runners", None)
@@ -221,16 +251,20 @@ def _runner_for(fmu_bytes=None, fmu_path=None):
     return runners[key]
 
 
-def run_flight(params, stop_time, step, fmu_bytes=None, fmu_path=None):
-    """One flight with the given parameter values; the trajectory dict (see `_Runner.run`).
-    Raises RunError."""
+def run_flight(params: Mapping[str, float], stop_time: float, step: float, fmu_bytes: bytes | None = None,
+               fmu_path: str | os.PathLike[str] | None = None) -> Trajectory:
+    """One flight with the given parameter values: the trajectory {time, z, dP_SP, P_SP}
+    at every communication point. Raises RunError (Burst when the SP burst)."""
     return _runner_for(fmu_bytes, fmu_path).run(params, stop_time, step)
 
 
-def run_case(case, stop_time, step, fmu_bytes=None, fmu_path=None, keep_every=1):
+def run_case(case: Mapping[str, float], stop_time: float, step: float, fmu_bytes: bytes | None = None,
+             fmu_path: str | os.PathLike[str] | None = None, keep_every: int = 1) -> tuple[Row, np.ndarray | None]:
     """A campaign task: never raises. Returns the case's parameter values, the metrics,
-    `status` ("ok" or "failed: <message>"), the altitude every `keep_every` points, and
-    which process and how many instantiations served it."""
+    `status` ("ok", "burst at t = <s> s: <message>" with the metrics of the flight up to
+    the burst but no float altitude, or "failed: <message>"), the altitude every
+    `keep_every` points (None unless ok), and which process and how many instantiations
+    served it."""
     params = {k: v for k, v in case.items() if k != "run"}
     row = dict(case)
     runner = None
@@ -240,6 +274,11 @@ def run_case(case, stop_time, step, fmu_bytes=None, fmu_path=None, keep_every=1)
         row.update(flight_metrics(traj))
         row["status"] = "ok"
         z = traj["z"][::keep_every]
+    except Burst as e:
+        row.update(flight_metrics(e.trajectory))
+        row["float_alt_m"] = math.nan  # the flight did not last
+        row["status"] = f"burst at t = {e.t:.0f} s: {e}"
+        z = None
     except Exception as e:  # noqa: BLE001 - a failed run is a row, not a crashed campaign
         row.update({"ceiling_m": math.nan, "float_alt_m": math.nan, "max_dP_SP_Pa": math.nan})
         row["status"] = f"failed: {e}"
@@ -249,7 +288,9 @@ def run_case(case, stop_time, step, fmu_bytes=None, fmu_path=None, keep_every=1)
     return row, z
 
 
-def run_cases(cases, stop_time, step, fmu_bytes=None, fmu_path=None, keep_every=1):
+def run_cases(cases: Sequence[Mapping[str, float]], stop_time: float, step: float, fmu_bytes: bytes | None = None,
+              fmu_path: str | os.PathLike[str] | None = None,
+              keep_every: int = 1) -> list[tuple[Row, np.ndarray | None]]:
     """A campaign task of several cases, one after the other on this thread's instance:
     the list of `run_case` results. A flight costs some 10 ms, of the order of Dask's own
     cost per task, so a task of a few cases keeps the workers busy."""
