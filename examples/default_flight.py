@@ -9,13 +9,13 @@ temperatures.
 
 import argparse
 import pathlib
+import sys
 
-import matplotlib
+from fmpy import read_model_description, simulate_fmu
+from fmpy.util import write_csv
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from fmpy import read_model_description, simulate_fmu  # noqa: E402
-from fmpy.util import write_csv  # noqa: E402
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "src" / "python"))  # this checkout's package
+from aerobot_fmu import plots  # noqa: E402
 
 
 def main():
@@ -32,24 +32,8 @@ def main():
     out.parent.mkdir(parents=True, exist_ok=True)
     write_csv(str(out.with_suffix(".csv")), res)
 
-    t_min = res["time"] / 60.0
-    fig, ax = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
-    ax[0].plot(t_min, res["z"] / 1000.0, "k")
-    ax[0].set_ylabel("altitude [km]")
-    ax[0].set_title(f"{md.modelName}: default flight ({float(md.defaultExperiment.stopTime):g} s)")
-    ax[1].plot(t_min, res["P_SP"] / 1000.0, "b", label="SP absolute")
-    ax[1].plot(t_min, res["P_atm"] / 1000.0, "g--", label="atmosphere")
-    ax[1].set_ylabel("pressure [kPa]")
-    ax[1].legend()
-    for name in ["T1", "T2", "T3", "T4", "T_ZP", "T_SP", "T_atm"]:
-        ax[2].plot(t_min, res[name] - 273.15, label=name)
-    ax[2].set_ylabel("temperature [degC]")
-    ax[2].set_xlabel("time [min]")
-    ax[2].legend(ncol=4)
-    for a in ax:
-        a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out.with_suffix(".png"), dpi=110)
+    title = f"{md.modelName}: default flight ({float(md.defaultExperiment.stopTime):g} s)"
+    plots.default_flight(res, title, out.with_suffix(".png"), plots.fmu_rating(args.fmu))
     z = res["z"]
     print(f"wrote {out.with_suffix('.csv')} and {out.with_suffix('.png')}: "
           f"launch {z[0]:.0f} m, max {z.max():.0f} m, final {z[-1]:.0f} m")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import sys
 import threading
 import zipfile
 from concurrent.futures import ThreadPoolExecutor
@@ -36,6 +37,8 @@ from fmpy.fmi2 import (
 from fmpy import calloc, free
 
 ROOT = Path(__file__).resolve().parents[1]
+# The checkout's own package (src/python), before any installed copy: the suite tests this tree.
+sys.path.insert(0, str(ROOT / "src" / "python"))
 FMU_DIR = Path(os.environ.get("AEROBOT_FMU_DIR", ROOT / "target" / "fmu"))
 NEVADA_FMU = FMU_DIR / "aerobot.fmu"
 VENUS_FMU = FMU_DIR / "aerobot-venus.fmu"

@@ -5,7 +5,7 @@ size and coupling"). Not a test (slow); a measurement:
     .venv/bin/python tests/e2e/closed_loop_steps.py [--ssp-dir target/ssp] [--flight venus]
         [--kind closed-loop] [--steps 30,60,120] [--set rate_time_constant=0]
 
-For each step it flies the flight's target sequence (examples/closed_loop.py FLIGHTS) with
+For each step it flies the flight's target sequence (aerobot_fmu's CLOSED_LOOP_FLIGHTS) with
 the plain fmpy loop (Gauss-Seidel) and libcosim (Jacobi) and prints, per target, the
 largest |z - target| over the last half of its interval and the number of transfers
 (vent or pump) started there. --set overrides controller parameters in both masters.
@@ -18,9 +18,10 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-sys.path[:0] = [str(HERE), str(HERE.parent), str(HERE.parents[1] / "examples")]
-import closed_loop  # noqa: E402
+sys.path[:0] = [str(HERE), str(HERE.parent), str(HERE.parents[1] / "src" / "python")]
 import test_system  # noqa: E402
+from aerobot_fmu import fly_targets  # noqa: E402
+from aerobot_fmu.masters import CLOSED_LOOP_FLIGHTS as FLIGHTS  # noqa: E402
 
 
 def settled(t, targets, stop):
@@ -31,7 +32,7 @@ def settled(t, targets, stop):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--ssp-dir", default=str(test_system.SSP_DIR))
-    ap.add_argument("--flight", choices=sorted(closed_loop.FLIGHTS), default="venus")
+    ap.add_argument("--flight", choices=sorted(FLIGHTS), default="venus")
     ap.add_argument("--kind", choices=["hold", "closed-loop"], default="closed-loop")
     ap.add_argument("--steps", default="30,60,120")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
@@ -43,19 +44,10 @@ def main(argv=None):
             over[name] = float(value)
         except ValueError:
             ap.error(f"--set {kv!r}: expected NAME=NUMBER")
-    f = closed_loop.FLIGHTS[a.flight]
+    f = FLIGHTS[a.flight]
     path = Path(a.ssp_dir) / f"{a.flight}-{a.kind}.ssp"
-    # The overrides as bindings, for the plain loop (which reads the SSD) and libcosim.
-    read = closed_loop.read_system
-
-    def read_system(ssp):
-        comps, conns = read(ssp)
-        comps["controller"]["bindings"].update({k: ("Real", v) for k, v in over.items()})
-        return comps, conns
-
-    closed_loop.read_system = read_system
     for step in (float(s) for s in a.steps.split(",")):
-        r = closed_loop.fly(path, f["targets"], f["stop"], step)
+        r = fly_targets(path, f["targets"], f["stop"], step, overrides={"controller": over})
         t_c, z_c, mode_c = test_system.cosim_ssp(path, f["stop"], step, targets=f["targets"], controller=over,
                                                  record_mode=True)
         for what, t, z, mode in (("plain loop", r["time"], r["aerobot.z"], r["controller.mode"]),

@@ -3,7 +3,7 @@
 Each script runs as a separate process against target/fmu/aerobot.fmu, as a user runs it.
 Flights are the scripts' defaults (the 2 h Nevada flight at 10 s communication steps): a
 run, its initialization and 720 doSteps, costs about 11 ms of CPU (measured with
-flight_runner.run_flight, docs/system.md), so the file's time is mostly Dask's start-up and
+aerobot_fmu.runner.run_flight, docs/system.md), so the file's time is mostly Dask's start-up and
 Python's.
 """
 

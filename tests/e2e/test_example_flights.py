@@ -11,6 +11,7 @@
 """
 
 import csv
+import subprocess
 import sys
 
 import numpy as np
@@ -18,10 +19,8 @@ import pytest
 
 from conftest import FMU_DIR, ROOT, VENUS_FMU
 
-sys.path.insert(0, str(ROOT / "examples"))
-import nevada_vent_pump  # noqa: E402
-import open_loop  # noqa: E402
-import venus_25_days as v25  # noqa: E402
+from aerobot_fmu import Flight
+from aerobot_fmu import flights as v25
 
 DAY = v25.DAY
 NEVADA_SSP = FMU_DIR.parent / "ssp" / "nevada-closed-loop.ssp"
@@ -29,10 +28,10 @@ NEVADA_SSP = FMU_DIR.parent / "ssp" / "nevada-closed-loop.ssp"
 
 @pytest.fixture(scope="module")
 def venus():
-    flight = open_loop.Flight.builtin(VENUS_FMU)
+    flight = Flight.builtin(VENUS_FMU)
     try:
         # The example's defaults (a 15 min vent, a 2 h pump) at 60 s steps.
-        res, intervals, noons = v25.fly(flight, days=25.0, step=60.0, vent_hours=0.25, pump_hours=2.0)
+        res, intervals, noons = v25.fly_venus(flight, days=25.0, step=60.0, vent_hours=0.25, pump_hours=2.0)
     finally:
         flight.free()
     return res, dict((k, (t0, t1)) for k, t0, t1 in intervals), noons
@@ -74,17 +73,19 @@ def test_venus_rises_after_the_vent_and_sinks_after_the_pump(venus):
     assert e["pump"]["after"] < e["pump"]["before"] - 1000.0
 
 
-def test_nevada_vent_pump_with_the_environment_fmu(tmp_path, capsys):
+def test_nevada_vent_pump_with_the_environment_fmu(tmp_path):
     if not NEVADA_SSP.is_file():
         pytest.fail(f"fmu-build did not write {NEVADA_SSP}")
     out = tmp_path / "nevada"
-    # main() asserts the physics (nevada_vent_pump.check) and writes the CSV and the PNG.
-    assert nevada_vent_pump.main(["--ssp", str(NEVADA_SSP), "--out", str(out)]) == 0
-    print(capsys.readouterr().out)
+    # The script asserts the physics (aerobot_fmu.flights.check) and writes the CSV and the PNG.
+    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "nevada_vent_pump.py"), "--ssp", str(NEVADA_SSP),
+                           "--out", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    print(proc.stdout)
     assert out.with_suffix(".png").stat().st_size > 10_000
     with open(out.with_suffix(".csv")) as f:
         rows = list(csv.DictReader(f))
-    assert float(rows[-1]["time"]) == nevada_vent_pump.STOP
+    assert float(rows[-1]["time"]) == v25.STOP
     # The environment FMU drove the aerobot: Black Rock from sunrise, the sun rising.
     lst = [float(r["environment.local_solar_time"]) for r in rows]
     assert 4.5 < lst[0] < 5.0 and lst[-1] > lst[0] + 2.9

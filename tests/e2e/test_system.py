@@ -2,13 +2,10 @@
 
 Each SSP runs in fmpy's SSP master and in libcosimpy; the controller keeps the aerobot
 within its deadband of the target after settling; and the SSP masters fly the same
-altitude as the plain fmpy master loop of examples/closed_loop.py, to within the
+altitude as the plain fmpy master loop (aerobot_fmu.fly_targets), to within the
 difference of their coupling schemes (docs/system.md: Gauss-Seidel in the loop, Jacobi
 with the controller's commands one step late in fmpy's SSP master and in libcosim).
 """
-
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,10 +14,9 @@ from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 
-from conftest import FMU_DIR, ROOT
-
-sys.path.insert(0, str(ROOT / "examples"))
-import closed_loop  # noqa: E402
+from aerobot_fmu import experiment, fly_targets, fmpy_simulate_ssp, read_system, target_at
+from aerobot_fmu.masters import CLOSED_LOOP_FLIGHTS as FLIGHTS
+from conftest import FMU_DIR
 
 log_output_level(CosimLogLevel.ERROR)
 
@@ -40,15 +36,15 @@ def ssp(flight, kind="hold"):
 
 
 def bindings(path):
-    comps, _ = closed_loop.read_system(path)
-    return comps
+    comps, _ = read_system(path)
+    return {n: {"bindings": c.bindings} for n, c in comps.items()}
 
 
 def fmpy_ssp(path, stop, step):
     # fmpy's master with the SSD's bindings and an initialization exchange
-    # (examples/closed_loop.py, docs/system.md). Each row holds the result of the step that
+    # (aerobot_fmu.fmpy_simulate_ssp, docs/system.md). Each row holds the result of the step that
     # starts at its time.
-    r = closed_loop.fmpy_simulate_ssp(path, stop, step)
+    r = fmpy_simulate_ssp(path, stop, step)
     return r["time"] + step, r["aerobot.z"]
 
 
@@ -78,7 +74,7 @@ def cosim_ssp(path, stop, step, targets=None, controller=None, record_mode=False
     t, z, mode = np.empty(n), np.empty(n), np.empty(n)
     for i in range(n):
         if targets:
-            assert man.slave_real_values(c, [vr_c["z_target"]], [closed_loop.target_at(targets, i * step)])
+            assert man.slave_real_values(c, [vr_c["z_target"]], [target_at(targets, i * step)])
         assert ex.step(), f"libcosim step {i + 1} failed"
         t[i] = (i + 1) * step
         z[i] = obs.last_real_values(a, [vr_a["z"]])[0]
@@ -118,11 +114,11 @@ def test_libcosim_takes_the_ssds_step(flight, kind):
     with zipfile.ZipFile(path) as z:
         root = ET.fromstring(z.read("SystemStructure.ssd"))
     steps = [float(e.get("baseStepSize")) for e in root.iter() if e.tag.endswith("}FixedStepAlgorithm")]
-    assert steps == [HOLD[flight][1]] == [closed_loop.FLIGHTS[flight]["step"]], steps
+    assert steps == [HOLD[flight][1]] == [FLIGHTS[flight]["step"]], steps
     ex = CosimExecution.from_ssp_file(str(path))
     assert ex.step()
     # libcosim also starts at the SSD's DefaultExperiment start.
-    start = closed_loop.experiment(path)[0]
+    start = experiment(path)[0]
     assert ex.status().current_time == int(round((start + steps[0]) * 1e9))
 
 
@@ -134,7 +130,7 @@ def test_ssp_in_fmpy_libcosim_and_the_plain_loop(flight, kind):
     b = bindings(path)["controller"]["bindings"]
     targets = [(0.0, b["z_target"][1])]
     deadband = b["deadband"][1]
-    loop = closed_loop.fly(path, targets, stop, step)
+    loop = fly_targets(path, targets, stop, step)
     t_loop = loop["time"] + step  # the loop records z at the start of each step
     z_loop = np.append(loop["aerobot.z"][1:], np.nan)
     t_f, z_f = fmpy_ssp(path, stop, step)
@@ -160,7 +156,7 @@ def test_ssp_in_fmpy_libcosim_and_the_plain_loop(flight, kind):
 @pytest.mark.parametrize("kind", ["hold", "closed-loop"])
 @pytest.mark.parametrize("flight", sorted(HOLD))
 def test_target_sequence_plain_loop_and_libcosim(flight, kind):
-    """The flight's target sequence (examples/closed_loop.py FLIGHTS) in both systems,
+    """The flight's target sequence (CLOSED_LOOP_FLIGHTS, examples/closed_loop.py) in both systems,
     plain loop and libcosim, both at the flight's communication step: Venus 55 -> 57 ->
     54 km at 60 s, Nevada 1.8 -> 2.3 km from local noon at 1 s (the SP gauge inside the
     controller's limits, both transfers used). libcosim (Jacobi) delivers the controller's
@@ -170,9 +166,9 @@ def test_target_sequence_plain_loop_and_libcosim(flight, kind):
     difference libcosim started 45 transfers in the last 3 h of Venus's 54 km target, up to
     444 m off at 60 s, 616 m at 120 s)."""
     path = ssp(flight, kind)
-    f = closed_loop.FLIGHTS[flight]
+    f = FLIGHTS[flight]
     deadband = bindings(path)["controller"]["bindings"]["deadband"][1]
-    r = closed_loop.fly(path, f["targets"], f["stop"], f["step"])
+    r = fly_targets(path, f["targets"], f["stop"], f["step"])
     assert_held(r["time"], r["aerobot.z"], f["targets"], f["stop"], deadband, f"{flight}-{kind}, plain loop")
     report(f"{flight}-{kind}, plain loop {f['step']:g} s", r["time"], r["aerobot.z"], f["targets"], f["stop"])
     limits = bindings(path)["controller"]["bindings"]

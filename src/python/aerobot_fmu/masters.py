@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import shutil
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -31,6 +31,16 @@ MASTERS = ("gauss-seidel", "fmpy", "libcosim")
 CLOSED_LOOP_RECORD = ("aerobot.z", "aerobot.dP_SP", "aerobot.P_SP", "controller.vent_cmd",
                       "controller.pump_cmd", "controller.mode")
 
+# Target sequences (time [s after the SSD's DefaultExperiment start], target [m]) and
+# communication steps [s]: the Nevada prototype released at local noon (the SSD's start:
+# its two pumps cannot hold it through the morning's warming, and the afternoon's cooling
+# spends the SP's reserve in about 3.5 h, docs/system.md), the Venus design across its
+# 52-62 km band.
+CLOSED_LOOP_FLIGHTS: dict[str, dict[str, Any]] = {
+    "nevada": dict(targets=[(0.0, 1800.0), (7200.0, 2300.0)], stop=12600.0, step=1.0),
+    "venus": dict(targets=[(0.0, 55000.0), (6 * 3600.0, 57000.0), (12 * 3600.0, 54000.0)], stop=18 * 3600.0, step=60.0),
+}
+
 
 def target_at(targets: Sequence[tuple[float, float]], t: float) -> float:
     """The target [m] of a sequence [(t0, z0), ...] at time t: the last whose t0 <= t."""
@@ -42,12 +52,14 @@ def target_at(targets: Sequence[tuple[float, float]], t: float) -> float:
 
 
 def fly_targets(ssp: PathArg, targets: Sequence[tuple[float, float]], stop: float, step: float,
-                record: Sequence[str] = CLOSED_LOOP_RECORD) -> np.ndarray:
+                record: Sequence[str] = CLOSED_LOOP_RECORD,
+                overrides: Mapping[str, Mapping[str, Any]] | None = None) -> np.ndarray:
     """Flies the SSP's system with the Gauss-Seidel loop from the SSD's start time for
     `stop` seconds, the controller's z_target following `targets`; returns a structured
     array of `time` (seconds since that start), `z_target` and `record` at the start of
-    every communication step (after the exchange, before the step)."""
-    inst, conns, tmp, start = instantiate(ssp)
+    every communication step (after the exchange, before the step). `overrides`
+    {component: {name: value}} replace or add to the SSD's bindings."""
+    inst, conns, tmp, start = instantiate(ssp, overrides=overrides)
     order = [n for n in ORDER if n in inst]
     initialize(inst, conns, lambda i, n: i.get(n), lambda i, n, v: i.set(n, v))
     for i in inst.values():

@@ -221,3 +221,100 @@ def calibration(path: Any, t: np.ndarray, z_obs: np.ndarray, z_fit: np.ndarray, 
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def venus(res: np.ndarray, intervals: Sequence[tuple[str, float, float]], noon_times: Sequence[float], title: str,
+          path: Any) -> None:
+    """The Venus flight: the latitude/longitude track coloured by day (entry, transfers,
+    local noons), the altitude (night grey, vent green, pump red, noons, landing and burst)
+    and the gas superheat."""
+    from .flights import DAY, wrap180
+
+    plt = _plt()
+    days = res["time"] / DAY
+    fig = plt.figure(figsize=(14, 8))
+    gs = fig.add_gridspec(2, 2, height_ratios=[3, 1.4])
+    ax_map = fig.add_subplot(gs[:, 0])
+    ax_z = fig.add_subplot(gs[0, 1])
+    ax_t = fig.add_subplot(gs[1, 1], sharex=ax_z)
+    sc = ax_map.scatter(wrap180(res["lon"]), res["lat"], c=days, s=2, cmap="viridis")
+    ax_map.plot(res["lon"][0], res["lat"][0], "k*", ms=12, label="entry (local sunset)")
+    for kind, t0, t1 in intervals:
+        m = (res["time"] >= t0) & (res["time"] <= t1)
+        ax_map.plot(wrap180(res["lon"][m]), res["lat"][m], "o", ms=4, color="g" if kind == "vent" else "r",
+                    label=kind)
+    for i, tn in enumerate(noon_times):
+        k = int(np.searchsorted(res["time"], tn))
+        ax_map.plot(wrap180(res["lon"][k]), res["lat"][k], "y^", ms=8, mec="k",
+                    label="local noon" if i == 0 else None)
+    fig.colorbar(sc, ax=ax_map, label="time [Earth days]")
+    ax_map.set_xlim(-180, 180)
+    ax_map.set_xlabel("longitude [deg]")
+    ax_map.set_ylabel("latitude [deg]")
+    ax_map.set_title("Aerobot latitude and longitude")
+    # below the map: a legend inside it covers the track's markers
+    ax_map.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=4, fontsize=8)
+
+    night = (res["local_solar_time"] >= 18.0) | (res["local_solar_time"] < 6.0)
+    for a in (ax_z, ax_t):
+        a.fill_between(days, 0, 1, where=night, transform=a.get_xaxis_transform(), color="0.88", lw=0,
+                       label="night")
+        for kind, t0, t1 in intervals:
+            w = max(t1 - t0, 0.1 * DAY)  # at least a few hours wide, to show on a 25-day axis
+            a.axvspan(t0 / DAY, (t0 + w) / DAY, color="g" if kind == "vent" else "r", alpha=0.5, lw=0, label=kind)
+        for i, tn in enumerate(noon_times):
+            a.axvline(tn / DAY, color="orange", ls="--", lw=1, label="local noon" if i == 0 else None)
+        a.grid(True, alpha=0.3)
+    ax_z.plot(days, res["z"] / 1000.0, "k", lw=0.9)
+    mark_events([ax_z, ax_t], days, _col(res, "on_ground"), _col(res, "sp_burst"))
+    ax_z.set_ylabel("altitude [km]")
+    ax_z.set_title(title)
+    ax_z.legend(loc="upper left", ncol=2, fontsize=8)
+    ax_t.plot(days, res["T_ZP"] - res["T_atm"], label="T_ZP - T_atm")
+    ax_t.plot(days, res["T_SP"] - res["T_atm"], label="T_SP - T_atm")
+    ax_t.set_ylabel("gas superheat [K]")
+    ax_t.set_xlabel("time [Earth days]")
+    ax_t.legend(loc="upper left", ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _shade(ax: Any, schedule: Sequence[tuple[str, float, float]]) -> None:
+    for kind, t0, t1 in schedule:
+        ax.axvspan(t0 / 60.0, t1 / 60.0, color="g" if kind == "vent" else "r", alpha=0.15, lw=0)
+
+
+def nevada_vent_pump(res: np.ndarray, none: np.ndarray, no_pump: np.ndarray,
+                     schedule: Sequence[tuple[str, float, float]], path: Any, rating: float | None = None) -> None:
+    """The Nevada vent-and-pump flights: altitude of the three, SP pressure with the
+    atmosphere and the SP rating, temperatures, SP helium; periods shaded, landing and
+    burst marked."""
+    plt = _plt()
+    t_min = res["time"] / 60.0
+    fig, ax = plt.subplots(4, 1, figsize=(9, 12), sharex=True)
+    ax[0].plot(t_min, res["z"] / 1000.0, "k", label="vent and pump")
+    ax[0].plot(none["time"] / 60.0, none["z"] / 1000.0, "k:", label="no action")
+    ax[0].plot(no_pump["time"] / 60.0, no_pump["z"] / 1000.0, "k--", lw=0.8, label="vent only")
+    ax[0].set_ylabel("altitude [km]")
+    ax[0].legend(loc="lower right")
+    ax[0].set_title("Nevada Flight-2-like flight (aerobot.fmu + environment.fmu): vent green, pump red")
+    ax[1].plot(t_min, res["P_SP"] / 1000.0, "b", label="SP absolute")
+    ax[1].plot(t_min, res["P_atm"] / 1000.0, "g--", label="atmosphere")
+    sp_rating(ax[1], rating, 1000.0, res["P_atm"], t_min)
+    ax[1].set_ylabel("pressure [kPa]")
+    ax[1].legend()
+    for name in ["T1", "T2", "T3", "T4", "T_ZP", "T_SP", "T_atm"]:
+        ax[2].plot(t_min, res[name] - 273.15, label=name, ls="--" if name == "T_atm" else "-")
+    ax[2].set_ylabel("temperature [degC]")
+    ax[2].legend(ncol=4)
+    ax[3].plot(t_min, res["m_SP"], "m")
+    ax[3].set_ylabel("SP helium m_SP [kg]")
+    ax[3].set_xlabel("time after release at sunrise [min]")
+    mark_events(ax, t_min, _col(res, "on_ground"), _col(res, "sp_burst"))
+    for a in ax:
+        _shade(a, schedule)
+        a.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

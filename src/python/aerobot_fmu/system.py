@@ -184,3 +184,20 @@ def instantiate(ssp: PathArg, members: Sequence[str] | None = None,
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return inst, conns, tmp, start
+
+
+def component_value(ssp: PathArg, component: str, name: str) -> float | None:
+    """A component's value of `name`: the SSD's binding, else the start value in its FMU's
+    model description (None if it has neither)."""
+    comps, _ = read_system(ssp)
+    b = comps[component].bindings.get(name)
+    if b is not None:
+        return float(b[1])
+    with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(z.open(comps[component].source)) as fmu:
+        md = ET.fromstring(fmu.read("modelDescription.xml"))
+    for v in md.iter("ScalarVariable"):
+        if v.get("name") == name:
+            for t in v:
+                if t.get("start") is not None:
+                    return float(t.get("start", ""))
+    return None
