@@ -5,6 +5,7 @@ checks, and that `pip install src/python` in a fresh venv gives a working packag
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 import textwrap
@@ -114,11 +115,14 @@ def test_calibrate_defaults_recover_the_shipped_telemetry(tmp_path):
 def test_fresh_venv_installs_the_package_and_flies_every_master(tmp_path):
     """`pip install src/python[libcosim]` into a fresh venv (no system site packages),
     then a day of venus-closed-loop.ssp at the SSP's step with each master."""
+    # A copy, so that the build leaves no build/ or egg-info in the checkout.
+    pkg = tmp_path / "pkg"
+    shutil.copytree(ROOT / "src" / "python", pkg, ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
     env = tmp_path / "venv"
     venv.EnvBuilder(with_pip=True, system_site_packages=False).create(env)
     py = env / "bin" / "python"
     pip = subprocess.run([str(py), "-m", "pip", "install", "-q", "--disable-pip-version-check",
-                          f"{ROOT / 'src' / 'python'}[libcosim]"], capture_output=True, text=True, timeout=900)
+                          f"{pkg}[libcosim]"], capture_output=True, text=True, timeout=900)
     assert pip.returncode == 0, pip.stdout + pip.stderr
     script = textwrap.dedent(f"""
         import numpy as np, aerobot_fmu
