@@ -157,23 +157,16 @@ pub struct PresetText<'a> {
     pub source: &'a str,
 }
 
-/// Packages one preset file with these `extra/` files (the reference results of a default
-/// build, or none); prints and returns what was written.
-pub fn package_preset(
-    preset: &Path,
-    binaries: &BTreeMap<String, Vec<u8>>,
-    out: &Path,
-    sections: &[Document],
-    extra: BTreeMap<String, Vec<u8>>,
-) -> Result<String, String> {
-    let text = read_text(preset)?;
-    let dir = preset.parent().unwrap_or(Path::new("."));
-    let preset = PresetText { text: &text, dir, source: &preset.display().to_string() };
-    package_preset_text(&preset, binaries, out, sections, extra)
+impl<'a> PresetText<'a> {
+    /// The preset file `path` whose text is `text` and whose name in messages is `source`.
+    pub fn of(path: &'a Path, text: &'a str, source: &'a str) -> Self {
+        PresetText { text, dir: path.parent().unwrap_or(Path::new(".")), source }
+    }
 }
 
-/// Packages the preset `p`; prints and returns what was written.
-pub fn package_preset_text(
+/// Packages the preset `p` with these `extra/` files (the reference results of a default
+/// build, or none); prints and returns what was written.
+pub fn package_preset(
     p: &PresetText,
     binaries: &BTreeMap<String, Vec<u8>>,
     out: &Path,
@@ -241,7 +234,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let sections = doc_sections(&root)?;
     let package = |text: &str, dir: &Path, source: &str, out: &Path| {
         let preset = PresetText { text, dir, source };
-        package_preset_text(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
+        package_preset(&preset, &binaries, out, &sections, BTreeMap::new()).map(|_| ())
     };
     match &o.preset {
         Some(preset) if o.out.as_deref().is_some_and(crate::system::is_system_dir) => {
@@ -261,18 +254,22 @@ pub fn run(args: &[String]) -> Result<(), String> {
                     target.join("fmu").join(format!("aerobot-{stem}.fmu"))
                 }
             };
-            package_preset(preset, &binaries, &out, &sections, BTreeMap::new())?;
+            let (text, source) = (read_text(preset)?, preset.display().to_string());
+            package_preset(
+                &PresetText::of(preset, &text, &source),
+                &binaries,
+                &out,
+                &sections,
+                BTreeMap::new(),
+            )?;
         }
         None => {
             for (preset, file) in DEFAULT_BUILDS {
                 let extra = crate::reference::extra_files(&root, file.trim_end_matches(".fmu"))?;
-                package_preset(
-                    &root.join(preset),
-                    &binaries,
-                    &target.join("fmu").join(file),
-                    &sections,
-                    extra,
-                )?;
+                let path = root.join(preset);
+                let (text, source) = (read_text(&path)?, path.display().to_string());
+                let out = target.join("fmu").join(file);
+                package_preset(&PresetText::of(&path, &text, &source), &binaries, &out, &sections, extra)?;
             }
             // The environment FMUs, the controller FMU, then the SSP systems of the FMUs
             // in <target>/fmu, when the libraries are built here (not with --lib).

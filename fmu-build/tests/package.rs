@@ -260,9 +260,8 @@ fn a_preset_with_a_bad_start_utc_fails_at_build_time_naming_it() {
     let out = tmpdir("bad-start-utc").join("bad.fmu");
     let dir = testkit::repo_root().join("presets");
     let preset = fmu_build::cli::PresetText { text: &bad, dir: &dir, source: "bad.toml" };
-    let e =
-        fmu_build::cli::package_preset_text(&preset, &linux64(fake_library()), &out, &[], BTreeMap::new())
-            .unwrap_err();
+    let e = fmu_build::cli::package_preset(&preset, &linux64(fake_library()), &out, &[], BTreeMap::new())
+        .unwrap_err();
     assert!(e.contains("start_utc") && e.contains("yesterday"), "{e}");
     assert!(!out.exists());
 }
