@@ -1,13 +1,13 @@
 //! The coupling recipe of an FMU's documentation page: which output feeds which input
 //! between the aerobot, the environment and the controller, from the connections the
-//! closed-loop SSP systems are written with ([`crate::ssp::closed_loop_connections`]),
+//! closed-loop SSP systems are written with ([`crate::connections::closed_loop_connections`]),
 //! and what must agree between them.
 
 use std::fmt::Write;
 
 use model_description::xml::escape;
 
-use crate::ssp::{closed_loop_connections, AEROBOT_TO_CONTROLLER};
+use crate::connections::{closed_loop_connections, AEROBOT_TO_CONTROLLER};
 
 /// The parameters the environment FMU shares with the aerobot by name: the site.
 pub fn shared_site() -> Vec<&'static str> {

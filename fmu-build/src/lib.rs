@@ -23,6 +23,7 @@
 pub mod aerobot;
 pub mod bake;
 pub mod cli;
+pub mod connections;
 pub mod controller;
 pub mod coupling;
 pub mod docs;

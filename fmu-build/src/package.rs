@@ -4,7 +4,9 @@
 //! Reproducible means: the same inputs give a byte-identical archive. Entries are
 //! written in sorted order (directories first within each path), every timestamp is the
 //! zip epoch 1980-01-01 00:00:00, permissions are fixed (0644 files, 0755 directories),
-//! no extra fields, and deflate runs at a fixed level with a pinned pure-Rust backend.
+//! no extra fields, and deflate runs at a fixed setting with pinned pure-Rust backends.
+//! Files are deflated by zopfli, whose streams are plain deflate and smaller than zlib's best
+//! (docs/performance.md, "What an FMU costs to ship"); an FMU inside an SSP is stored as it is.
 
 use std::collections::BTreeMap;
 use std::io::{Cursor, Write};
@@ -117,14 +119,20 @@ pub fn archive_files(c: &FmuContents) -> Result<BTreeMap<String, Vec<u8>>, Strin
     Ok(files)
 }
 
+/// Zopfli's iterations per file: a third of its default 15, for nearly all of the gain
+/// (docs/performance.md, "What an FMU costs to ship").
+pub const ZOPFLI_ITERATIONS: i64 = 5;
+
 /// A reproducible zip of `files` (see the module comment).
 pub fn zip_bytes(files: &BTreeMap<String, Vec<u8>>) -> Result<Vec<u8>, String> {
     let err = |e: zip::result::ZipError| format!("zip: {e}");
     let base = SimpleFileOptions::default().last_modified_time(DateTime::DEFAULT).system(zip::System::Unix);
     let file_opts = base
         .compression_method(CompressionMethod::Deflated)
-        .compression_level(Some(9))
+        .compression_level(Some(9 + ZOPFLI_ITERATIONS))
         .unix_permissions(0o644);
+    // An archive in the archive: deflating it again gains nothing.
+    let stored_opts = file_opts.compression_method(CompressionMethod::Stored).compression_level(None);
     let dir_opts = base.compression_method(CompressionMethod::Stored).unix_permissions(0o755);
 
     // Directory entries (some importers and unzip tools expect them), then files; a
@@ -148,7 +156,8 @@ pub fn zip_bytes(files: &BTreeMap<String, Vec<u8>>) -> Result<Vec<u8>, String> {
         match bytes {
             None => zip.add_directory(path.trim_end_matches('/'), dir_opts).map_err(err)?,
             Some(bytes) => {
-                zip.start_file(path, file_opts).map_err(err)?;
+                let opts = if path.ends_with(".fmu") { stored_opts } else { file_opts };
+                zip.start_file(path, opts).map_err(err)?;
                 zip.write_all(bytes).map_err(|e| format!("zip: {path}: {e}"))?;
             }
         }

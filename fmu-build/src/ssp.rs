@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use model_description::xml::{escape, real};
 
+use crate::connections::{closed_loop_connections, loop_connections, Connection};
 use crate::package::write_zip;
 
 /// A variable of an FMU as its modelDescription.xml declares it.
@@ -82,18 +83,6 @@ pub struct Component {
     /// The FMU file to put into the archive as `resources/<file name>`.
     pub fmu: PathBuf,
     pub bindings: Vec<(&'static str, ParamValue)>,
-}
-
-/// A connection `start.connector -> end.connector`; an empty element is the system itself
-/// (a system input connector, which a master may drive).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Connection {
-    pub start: (&'static str, &'static str),
-    pub end: (&'static str, &'static str),
-}
-
-pub fn connect(start: (&'static str, &'static str), end: (&'static str, &'static str)) -> Connection {
-    Connection { start, end }
 }
 
 /// A system: its components, connections, system input connectors (name, type),
@@ -348,30 +337,6 @@ pub fn write_ssp(system: &System, out: &Path) -> Result<u64, String> {
 
 // --- the systems fmu-build writes ------------------------------------------------------
 
-/// The environment FMU's outputs and the aerobot inputs they feed (the names differ only
-/// for the atmosphere, which the aerobot reads as `*_in` inputs).
-pub const ENVIRONMENT_TO_AEROBOT: &[(&str, &str)] = &[
-    ("E_solar_direct", "E_solar_direct"),
-    ("E_solar_down", "E_solar_down"),
-    ("E_solar_up", "E_solar_up"),
-    ("E_ir_up", "E_ir_up"),
-    ("E_ir_down", "E_ir_down"),
-    ("sun_zenith", "sun_zenith"),
-    ("wind_east", "wind_east"),
-    ("wind_north", "wind_north"),
-    ("wind_up", "wind_up"),
-    ("P_atm", "P_atm_in"),
-    ("T_atm", "T_atm_in"),
-    ("dTdz_atm", "dTdz_atm_in"),
-];
-
-/// The aerobot's position, which the environment is evaluated at.
-pub const AEROBOT_TO_ENVIRONMENT: &[&str] = &["z", "lat", "lon"];
-
-/// The aerobot <-> controller loop.
-pub const AEROBOT_TO_CONTROLLER: &[&str] = &["z", "dP_SP"];
-pub const CONTROLLER_TO_AEROBOT: &[&str] = &["pump_cmd", "vent_cmd"];
-
 /// One design point's systems: its aerobot FMU and preset, the planet's name in the
 /// environment FMU, the controller's deadband and lead, and the target altitude.
 pub struct Flight {
@@ -446,22 +411,6 @@ fn controller_component(fmu_dir: &Path, flight: &Flight, aerobot: &aerobot_physi
             ("z_target", ParamValue::Real(flight.z_target)),
         ],
     }
-}
-
-fn loop_connections() -> Vec<Connection> {
-    let mut c: Vec<Connection> =
-        AEROBOT_TO_CONTROLLER.iter().map(|v| connect(("aerobot", v), ("controller", v))).collect();
-    c.extend(CONTROLLER_TO_AEROBOT.iter().map(|v| connect(("controller", v), ("aerobot", v))));
-    c
-}
-
-/// Every connection of the closed loop: the aerobot-controller loop, then the environment's.
-pub fn closed_loop_connections() -> Vec<Connection> {
-    let mut connections = loop_connections();
-    connections
-        .extend(ENVIRONMENT_TO_AEROBOT.iter().map(|(e, a)| connect(("environment", e), ("aerobot", a))));
-    connections.extend(AEROBOT_TO_ENVIRONMENT.iter().map(|v| connect(("aerobot", v), ("environment", v))));
-    connections
 }
 
 /// The altitude-hold system of a flight with the aerobot's own environment (its built-in
@@ -664,6 +613,7 @@ pub fn write_systems(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::connections::connect;
 
     fn var(name: &str, causality: &str, ty: &str) -> FmuVariable {
         FmuVariable {
