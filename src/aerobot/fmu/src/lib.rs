@@ -255,24 +255,26 @@ fn log_report(
     if report.warnings.any() {
         log.warning(LOG_EVENTS, format_args!("{}", report.warnings));
     }
-    let events = aerobot_physics::simulation::StepReport {
-        warnings: Default::default(),
-        sp_overpressure_began: false,
-        zp_overpressure_began: false,
-        pump_stalled_began: false,
-        zp_exhausted_began: false,
-        ..*report
-    };
-    if events.zp_filled.is_some()
-        || events.zp_unfilled.is_some()
-        || events.sp_went_slack.is_some()
-        || events.sp_went_taut.is_some()
-        || events.touched_down.is_some()
-        || events.lifted_off.is_some()
-        || events.sunrise
-        || events.sunset
-        || events.shape_table_widened.is_some()
+    if report.zp_filled.is_some()
+        || report.zp_unfilled.is_some()
+        || report.sp_went_slack.is_some()
+        || report.sp_went_taut.is_some()
+        || report.touched_down.is_some()
+        || report.lifted_off.is_some()
+        || report.sunrise
+        || report.sunset
+        || report.shape_table_widened.is_some()
     {
+        // (the report copied only when it is said: the warnings and the flags' rises are
+        // said on their own)
+        let events = aerobot_physics::simulation::StepReport {
+            warnings: Default::default(),
+            sp_overpressure_began: false,
+            zp_overpressure_began: false,
+            pump_stalled_began: false,
+            zp_exhausted_began: false,
+            ..*report
+        };
         log.info(LOG_EVENTS, format_args!("{events}"));
     }
     // Once per excursion: each flag's rise is reported by the step that raised it. (The

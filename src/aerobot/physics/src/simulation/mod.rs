@@ -240,6 +240,14 @@ struct Core {
     flags: Flags,
 }
 
+impl Core {
+    /// To `t` within (or at the end of) the integrator's last step: its dense output.
+    fn move_to(&mut self, t: f64) {
+        self.y = if self.ode.t() == t { *self.ode.y() } else { self.ode.dense(t) };
+        self.t = t;
+    }
+}
+
 /// The Boolean outputs whose changes a step reports (logged once per occurrence,
 /// docs/robustness.md), kept at each communication point without computing the outputs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

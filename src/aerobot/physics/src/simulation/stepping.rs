@@ -110,9 +110,7 @@ impl Simulation {
             return Err(StepError::SpBurst { t: self.core.t, burst_pressure });
         }
         let (inputs, warnings) = validate_inputs(inputs, &self.params).map_err(StepError::Input)?;
-        let backup = self.core.clone();
         let was = self.core.flags;
-        let t0 = self.core.t;
         // The last sample, kept in the simulation between steps (a `Cell` there would not
         // be `Sync`); only the built-in environment's is worth copying.
         let memo = Memo {
@@ -124,37 +122,65 @@ impl Simulation {
         if self.env.is_some() {
             memo.sample.set(self.sample.take());
         }
-        let result = self.advance(t_end, &inputs, &memo).and_then(|report| {
-            let now = self.flags(Some(&memo)).map_err(|error| StepError::Integration {
+        // With the inputs held, a step that ends inside the integrator's last step is served
+        // by its dense output (that step's events were located when it was taken).
+        let dense_only = !self.params.external_atmosphere
+            && same_inputs(&inputs, &self.core.inputs, self.env.is_none())
+            && t_end <= self.core.ode.t();
+        let mut report =
+            if dense_only { self.interpolate(t_end, &memo)? } else { self.integrate(t_end, &inputs, &memo)? };
+        self.air_at = memo.air.get();
+        if self.env.is_some() {
+            self.sample = memo.sample.into_inner();
+        }
+        self.outputs = OnceLock::new();
+        let now = self.core.flags;
+        report.warnings = warnings;
+        report.sp_overpressure_began = now.sp_overpressure && !was.sp_overpressure;
+        report.zp_overpressure_began = now.zp_overpressure && !was.zp_overpressure;
+        report.pump_stalled_began = now.pump_stalled && !was.pump_stalled;
+        report.zp_exhausted_began = now.zp_exhausted && !was.zp_exhausted;
+        report.sunrise = now.sun_up && !was.sun_up;
+        report.sunset = !now.sun_up && was.sun_up;
+        Ok(report)
+    }
+
+    /// A step to `t_end` within the integrator's last step: only t, y and the flags move,
+    /// so only t and y are restored on failure (no copy of the integrator).
+    fn interpolate(&mut self, t_end: f64, memo: &Memo) -> Result<StepReport, StepError> {
+        let (t0, y0) = (self.core.t, self.core.y);
+        self.core.move_to(t_end);
+        match self.flags(Some(memo)) {
+            Ok(now) => {
+                self.core.flags = now;
+                Ok(StepReport::default())
+            }
+            Err(error) => {
+                (self.core.t, self.core.y) = (t0, y0);
+                Err(StepError::Integration { t: t0, error: IntegratorError::Rhs { t: t_end, error } })
+            }
+        }
+    }
+
+    /// A step to `t_end` that integrates: on failure the simulation is restored to its state
+    /// at the start, except at the SP burst (terminal: `advance` leaves it there).
+    fn integrate(&mut self, t_end: f64, inputs: &Inputs, memo: &Memo) -> Result<StepReport, StepError> {
+        let backup = self.core.clone();
+        let t0 = self.core.t;
+        let result = self.advance(t_end, inputs, memo).and_then(|report| {
+            let now = self.flags(Some(memo)).map_err(|error| StepError::Integration {
                 t: t0,
                 error: IntegratorError::Rhs { t: t_end, error },
             })?;
-            Ok((report, now))
+            self.core.flags = now;
+            Ok(report)
         });
-        match result {
-            Ok((mut report, now)) => {
-                self.air_at = memo.air.get();
-                if self.env.is_some() {
-                    self.sample = memo.sample.into_inner();
-                }
-                self.core.flags = now;
-                self.outputs = OnceLock::new();
-                report.warnings = warnings;
-                report.sp_overpressure_began = now.sp_overpressure && !was.sp_overpressure;
-                report.zp_overpressure_began = now.zp_overpressure && !was.zp_overpressure;
-                report.pump_stalled_began = now.pump_stalled && !was.pump_stalled;
-                report.zp_exhausted_began = now.zp_exhausted && !was.zp_exhausted;
-                report.sunrise = now.sun_up && !was.sun_up;
-                report.sunset = !now.sun_up && was.sun_up;
-                Ok(report)
-            }
-            // Terminal: the simulation stays at the burst (advance put it there).
-            Err(e @ StepError::SpBurst { .. }) => Err(e),
-            Err(e) => {
+        if let Err(e) = &result {
+            if !matches!(e, StepError::SpBurst { .. }) {
                 self.core = backup;
-                Err(e)
             }
         }
+        result
     }
 
     pub(super) fn advance(
@@ -272,8 +298,7 @@ impl Simulation {
                 return Err(StepError::TooManyEvents { t: te });
             }
         }
-        core.y = if core.ode.t() == t_end { *core.ode.y() } else { core.ode.dense(t_end) };
-        core.t = t_end;
+        core.move_to(t_end);
         Ok(report)
     }
 }

@@ -47,6 +47,10 @@ pub fn validate_params(p: &Params) -> Result<(), ModelError> {
 /// values are reported as warnings). NaN or infinite inputs, negative irradiances and
 /// (in the external atmosphere mode) non-positive pressure or temperature are errors.
 pub fn validate_inputs(i: &Inputs, p: &Params) -> Result<(Inputs, InputWarnings), ModelError> {
+    if plainly_valid(i, p) {
+        // the common case, checked without the names an error needs
+        return Ok((*i, InputWarnings::default()));
+    }
     let bad = |name, value, requirement| Err(ModelError::InvalidInput { name, value, requirement });
     // (name, value, an irradiance)
     let fields = [
@@ -89,6 +93,18 @@ pub fn validate_inputs(i: &Inputs, p: &Params) -> Result<(Inputs, InputWarnings)
         out.vent_cmd = i.vent_cmd.clamp(0.0, 1.0);
     }
     Ok((out, w))
+}
+
+/// Whether [`validate_inputs`] accepts `i` as it is: finite, irradiances >= 0, the commands
+/// in 0..1, and no external atmosphere (whose inputs it checks too).
+fn plainly_valid(i: &Inputs, p: &Params) -> bool {
+    let irradiances = [i.e_solar_direct, i.e_solar_up, i.e_solar_down, i.e_ir_up, i.e_ir_down];
+    let others = [i.sun_zenith, i.wind_east, i.wind_north, i.wind_up];
+    !p.external_atmosphere
+        && (0.0..=1.0).contains(&i.pump_cmd)
+        && (0.0..=1.0).contains(&i.vent_cmd)
+        && irradiances.iter().all(|e| (0.0..=f64::MAX).contains(e))
+        && others.iter().all(|x| x.is_finite())
 }
 
 /// Inputs equal as far as the model reads them (the external atmosphere inputs matter only
