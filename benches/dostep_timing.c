@@ -21,6 +21,10 @@
  * Prints the mean per step of each run and the median over RUNS (5) runs, in microseconds
  * (CLOCK_MONOTONIC). Build: cc -O2 -o dostep_timing benches/dostep_timing.c -ldl
  *
+ * With PER_STEP=1 in the environment each doStep is timed alone and a run's number is the median
+ * over its STEPS doSteps (less the clock's own cost), not the mean; the +get cases are then the
+ * same as the cases without.
+ *
  * Instruction counts of the timed loops only (repeatable on a loaded machine):
  *   valgrind --tool=callgrind --toggle-collect='timed_case*' ./dostep_timing LIB GUID ENV 1
  * once with each case selected by CASE=0..3 in the environment (all four otherwise).
@@ -63,6 +67,30 @@ __attribute__((noinline)) static void timed_case(fmi2Component c, fmi2DoStepTYPE
         CHECK(do_step(c, t, 1.0, 1));
         if (get) CHECK(get_real(c, outs, 10, v));
     }
+}
+
+/* PER_STEP: each doStep timed alone (the input set before it untimed); returns the median of
+ * the STEPS durations less the median of an empty timed interval (the clock's own cost). */
+static double per_step_median(fmi2Component c, fmi2DoStepTYPE *do_step, fmi2SetRealTYPE *set_real, int change,
+                              int environment, fmi2ValueReference changed_vr, double base, double t, long steps) {
+    double *d = malloc(sizeof(double) * (size_t)steps), *e = malloc(sizeof(double) * (size_t)steps);
+    for (long i = 0; i < steps; i++, t += 1.0) {
+        if (change) {
+            double u = environment == 2 ? (i % 2 ? base : base * 1.001) : (i % 2 ? 0.0 : 0.001);
+            CHECK(set_real(c, &changed_vr, 1, &u));
+        }
+        double t0 = now();
+        CHECK(do_step(c, t, 1.0, 1));
+        double t1 = now();
+        d[i] = t1 - t0;
+        e[i] = now() - t1;
+    }
+    qsort(d, (size_t)steps, sizeof(double), cmp);
+    qsort(e, (size_t)steps, sizeof(double), cmp);
+    double m = (d[steps / 2] - e[steps / 2]) * 1e6;
+    free(d);
+    free(e);
+    return m;
 }
 
 int main(int argc, char **argv) {
@@ -110,10 +138,14 @@ int main(int argc, char **argv) {
         for (int k = 0; k < NCASES; k++) {
             if (only && atoi(only) != k) continue;
             CHECK(f.SetFMUstate(c, cruise));
-            double t0 = now();
-            timed_case(c, f.DoStep, f.GetReal, f.SetReal, k == 1 || k == 3, k >= 2, environment, changed_vr, base, t,
-                       steps);
-            per_step[k][r] = (now() - t0) / steps * 1e6;
+            if (getenv("PER_STEP")) {
+                per_step[k][r] = per_step_median(c, f.DoStep, f.SetReal, k >= 2, environment, changed_vr, base, t, steps);
+            } else {
+                double t0 = now();
+                timed_case(c, f.DoStep, f.GetReal, f.SetReal, k == 1 || k == 3, k >= 2, environment, changed_vr, base,
+                           t, steps);
+                per_step[k][r] = (now() - t0) / steps * 1e6;
+            }
             CHECK(f.GetReal(c, outs, 1, &z_end[k]));
         }
         CHECK(f.FreeFMUstate(c, &cruise));
