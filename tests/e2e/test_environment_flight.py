@@ -16,6 +16,11 @@ def test_the_instance_logs_its_environment_source(nevada):
         with Instance(nevada) as inst:
             inst.initialize({"environment": env})
             assert any(words in m for m in inst.messages()), inst.messages()
+    # With the inputs as the source it says what it flies in until they are set.
+    with Instance(nevada) as inst:
+        inst.initialize({"environment": 2, "E_ir_down": 355.0})
+        line = next(m for m in inst.messages() if "environment from the FMU inputs" in m)
+        assert "until they are set" in line and "E_ir_down = 355 W/m2" in line, line
 
 
 def test_start_utc_is_a_string_parameter_and_a_bad_one_is_named(nevada):

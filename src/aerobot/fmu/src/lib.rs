@@ -388,10 +388,25 @@ impl Fmi2Model for Aerobot {
         let sim = self.provisional.take().expect("built by initial_simulation");
         self.state.values.outputs = *sim.outputs();
         self.outputs_current = true;
+        let i = &self.state.values.inputs;
         let source = match sim.environment() {
             Some(env) => env.describe(),
-            None => "environment from the FMU inputs (E_solar_direct, sun_zenith, E_ir_*, wind_*), held over each step"
-                .to_string(),
+            // What it flies in until a master sets the inputs: their start values.
+            None => format!(
+                "environment from the FMU inputs (E_solar_direct, sun_zenith, E_ir_*, wind_*), held over \
+                 each step; until they are set: E_solar_direct = {} W/m2 at sun_zenith = {} rad, \
+                 E_solar_down = {} W/m2, E_solar_up = {} W/m2, E_ir_up = {} W/m2, E_ir_down = {} W/m2, \
+                 wind = ({}, {}, {}) m/s",
+                i.e_solar_direct,
+                i.sun_zenith,
+                i.e_solar_down,
+                i.e_solar_up,
+                i.e_ir_up,
+                i.e_ir_down,
+                i.wind_east,
+                i.wind_north,
+                i.wind_up
+            ),
         };
         log.info(LOG_EVENTS, format_args!("environment: {source}"));
         let o = &self.state.values.outputs;
