@@ -162,8 +162,10 @@ def monte_carlo(path: Any, rows: Sequence[Mapping[str, Any]], env: Mapping[str, 
     ax.grid(True, alpha=0.3)
     failed = sum(1 for r in rows if r["status"].startswith("failed"))
     burst = sum(1 for r in rows if r["status"].startswith("burst"))
+    # without a rate (the docs' figure): a rerun must draw the same picture
+    rate = f", {timing['runs_per_second']:.2f} runs/s" if "runs_per_second" in timing else ""
     fig.suptitle(f"Nevada flight Monte Carlo: {len(rows)} runs ({failed} failed, {burst} burst), "
-                 f"{timing['mode']}, {timing['runs_per_second']:.2f} runs/s")
+                 f"{timing['mode']}{rate}")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
