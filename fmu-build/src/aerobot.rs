@@ -5,9 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use aerobot_physics::ModelValues;
-use aerobot_variables::{
-    encode_start_values, parse_preset, preset_description, variables, START_VALUES_FILE,
-};
+use aerobot_variables::{parse_preset, preset_description, variables};
 use model_description::Causality;
 
 use crate::docs::{index_html, start_text, DesignPoint};
@@ -92,7 +90,7 @@ pub fn contents(
         documentation: BTreeMap::from([("index.html".to_string(), html.into_bytes())]),
         resources: BTreeMap::from([
             ("preset.toml".to_string(), preset_text.as_bytes().to_vec()),
-            (START_VALUES_FILE.to_string(), encode_start_values(&preset.values)),
+            (fmi2::start_values::FILE.to_string(), fmi2::start_values::encode(&preset.values)),
         ]),
         extra: BTreeMap::new(),
     })

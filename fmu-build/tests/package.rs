@@ -63,7 +63,7 @@ fn archive_has_the_fmi_layout() {
         ]
     );
     assert_eq!(files["resources/preset.toml"], testkit::preset_text("nevada").as_bytes());
-    let baked = aerobot::decode_start_values(&files["resources/start-values.bin"]).unwrap();
+    let baked = fmi2::start_values::decode(&files["resources/start-values.bin"], aerobot::validate).unwrap();
     assert_eq!(baked, aerobot::load_preset(&testkit::preset_text("nevada")).unwrap());
     assert_eq!(files["binaries/linux64/aerobot.so"], fake_library());
 

@@ -56,7 +56,7 @@ fn make_resources(p: Preset) -> Resources {
     std::fs::create_dir_all(&dir).expect("create the resources directory");
     std::fs::write(dir.join(aerobot::PRESET_FILE), p.toml()).expect("write preset.toml");
     let values = aerobot_variables::load_preset(p.toml()).expect("the preset loads");
-    let baked = aerobot_variables::encode_start_values(&values);
+    let baked = fmi2::start_values::encode(&values);
     std::fs::write(dir.join(aerobot::START_VALUES_FILE), baked).expect("write the start values");
     // The preset's shape table over its design range, as fmu-build ships it: instances
     // inside the design range find it in the cache, where it is never evicted.

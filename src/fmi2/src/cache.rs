@@ -48,6 +48,13 @@ pub struct Design<V, X = ()> {
     pub extra: X,
 }
 
+impl<V, X> Design<V, X> {
+    /// The design of the start values `defaults` whose model description is `md`.
+    pub fn new(defaults: V, md: model_description::ModelDescription, extra: X) -> Self {
+        Self { defaults, variables: md.variables, guid: md.guid, extra }
+    }
+}
+
 /// What an FMU derives from its resources directory (a preset's start values, the
 /// variables and GUID of its model description), computed once per directory and process,
 /// not at every instantiation; released on unload like a [`ProcessCache`].

@@ -19,6 +19,7 @@ mod log;
 pub mod machine;
 mod model;
 mod serial;
+pub mod start_values;
 pub mod table;
 pub mod uri;
 

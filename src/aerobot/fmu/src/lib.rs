@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 /// binary reads the same values from [`START_VALUES_FILE`].
 pub const PRESET_FILE: &str = "preset.toml";
 
-pub use aerobot_variables::START_VALUES_FILE;
+pub use fmi2::start_values::FILE as START_VALUES_FILE;
 
 /// The preset's shape table (over its design range) that `fmu-build` bakes into the FMU's
 /// resources (docs/model-shape.md, "Baked table").
@@ -60,13 +60,7 @@ fn preload_table(resources: Option<&Path>) -> String {
 /// The start values of an instance: the preset's, baked in `resources`, or the built-in
 /// defaults when the FMU has none (or the importer gave no resource location).
 pub fn start_values(resources: Option<&Path>) -> Result<ModelValues, String> {
-    let values = fmi2::uri::read_resource(
-        resources,
-        START_VALUES_FILE,
-        "design point's start values",
-        table::decode_start_values,
-    )?;
-    Ok(values.unwrap_or_default())
+    fmi2::start_values::read(resources, table::validate)
 }
 
 /// The design point of an FMU, computed once per resource directory and process (the GUID
@@ -83,8 +77,8 @@ static TABLE: Table<ModelValues> = Table::new(table::table);
 fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
     DESIGNS.get(resources, |resources| {
         let defaults = start_values(resources)?;
-        let extra = preload_table(resources);
-        Ok(Design { variables: table::variables(&defaults), guid: table::guid(&defaults), defaults, extra })
+        let md = table::description(&defaults);
+        Ok(Design::new(defaults, md, preload_table(resources)))
     })
 }
 

@@ -455,29 +455,10 @@ pub fn parse_preset(toml_text: &str) -> Result<Preset, String> {
     Ok(preset)
 }
 
-/// The values of a preset (what `fmu-build` bakes into [`START_VALUES_FILE`]).
+/// The values of a preset (what `fmu-build` bakes into the FMU's start values,
+/// `fmi2::start_values`, which the binary checks with [`validate`]).
 pub fn load_preset(toml_text: &str) -> Result<ModelValues, String> {
     parse_preset(toml_text).map(|p| p.values)
-}
-
-/// The file in an FMU's `resources/` that holds its preset's start values as the binary
-/// reads them: the values `fmu-build` parsed and checked, in postcard, so that the binary
-/// carries no TOML parser. `resources/preset.toml` is the same design point, for people.
-pub const START_VALUES_FILE: &str = "start-values.bin";
-
-/// The bytes of [`START_VALUES_FILE`] for `values`.
-pub fn encode_start_values(values: &ModelValues) -> Vec<u8> {
-    postcard::to_stdvec(values).expect("plain values serialize")
-}
-
-/// The values in the bytes of a [`START_VALUES_FILE`], checked against the table.
-pub fn decode_start_values(bytes: &[u8]) -> Result<ModelValues, String> {
-    let (values, rest) = postcard::take_from_bytes::<ModelValues>(bytes).map_err(|e| e.to_string())?;
-    if !rest.is_empty() {
-        return Err(format!("{} bytes after the start values", rest.len()));
-    }
-    validate(&values)?;
-    Ok(values)
 }
 
 /// The model description of a preset's FMU: [`description`] of its values, with the

@@ -54,7 +54,7 @@ fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
     DESIGNS.get(resources, |resources| {
         let preset = start_values(resources)?;
         let md = table::description(&preset);
-        Ok(Design { defaults: preset.values, variables: md.variables, guid: md.guid, extra: () })
+        Ok(Design::new(preset.values, md, ()))
     })
 }
 
