@@ -137,6 +137,20 @@ impl ModelDescription {
         self
     }
 
+    /// The description text followed by a design point's name and description (a
+    /// preset's); unchanged for a design point without a name (the built-in defaults).
+    /// Presentation: applied after [`Self::with_guid`] it stays out of the GUID, which a
+    /// binary computes from the start values it loaded.
+    pub fn with_design_point(mut self, name: &str, description: &str) -> Self {
+        if !name.is_empty() {
+            self.description = match description.trim() {
+                "" => format!("{} -- design point: {name}", self.description),
+                text => format!("{} -- design point: {name}: {text}", self.description),
+            };
+        }
+        self
+    }
+
     /// The GUID of everything else: the SHA-256 of the XML written with an empty GUID
     /// ([`guid_from_bytes`]), so a binary computing it from the start values it loaded and
     /// the XML agree exactly when the GUIDs match.
@@ -158,4 +172,19 @@ pub fn guid_from_bytes(bytes: &[u8]) -> String {
     b[8] = (b[8] & 0x3f) | 0x80; // RFC 4122 variant
     let h: String = b.iter().map(|x| format!("{x:02x}")).collect();
     format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_design_point_names_itself_after_the_guid() {
+        let md = ModelDescription::new("m", "Model", Vec::new(), (1.0, 1.0, 1e-6)).with_guid();
+        let named = md.clone().with_design_point("Partner", " Ground at 1.6 km. ");
+        assert_eq!(named.description, "Model -- design point: Partner: Ground at 1.6 km.");
+        assert_eq!(named.guid, md.guid);
+        assert_eq!(md.clone().with_design_point("Partner", "").description, "Model -- design point: Partner");
+        assert_eq!(md.clone().with_design_point("", "Unnamed").description, "Model");
+    }
 }

@@ -462,13 +462,10 @@ pub fn load_preset(toml_text: &str) -> Result<ModelValues, String> {
 }
 
 /// The model description of a preset's FMU: [`description`] of its values, with the
-/// preset's default experiment and its name in the description text. The GUID is
-/// [`guid`] of the values.
+/// preset's default experiment and its name and description in the description text. The
+/// GUID is [`guid`] of the values.
 pub fn preset_description(preset: &Preset) -> ModelDescription {
-    let mut md = description(&preset.values);
-    if !preset.name.is_empty() {
-        md.description = format!("{} -- design point: {}", md.description, preset.name);
-    }
+    let mut md = description(&preset.values).with_design_point(&preset.name, &preset.description);
     if let Some(x) = preset.default_experiment {
         if let Some(stop) = x.stop_time {
             md.default_experiment.stop_time = stop;

@@ -250,25 +250,24 @@ pub struct Preset {
     pub values: EnvValues,
 }
 
-/// The model description with start values from `preset`, and the GUID: the SHA-256 of
-/// the generated XML with an empty GUID, so the binary (which computes it from the preset
-/// it loaded) and the XML agree exactly when the GUIDs match.
+/// The model description with start values from `preset`, the GUID (the SHA-256 of the
+/// generated XML with an empty GUID, so the binary, which computes it from the preset it
+/// loaded, and the XML agree exactly when the GUIDs match), and the preset's name and
+/// description in the description text (not in the GUID, as the aerobot's).
 pub fn description(preset: &Preset) -> ModelDescription {
     let mut variables = variables(&preset.values);
     let (z_min, z_max) = z_range(preset.values.params.planet);
     for v in variables.iter_mut().filter(|v| v.name == "z") {
         (v.min, v.max) = (Some(z_min), Some(z_max));
     }
-    let mut description = MODEL_DESCRIPTION_TEXT.to_string();
-    if !preset.name.is_empty() {
-        description = format!("{description} -- {}", preset.name);
-    }
     // Nothing is integrated (tolerance 1e-6): the outputs are exact functions of time and inputs.
-    ModelDescription::new("environment", description, variables, (DEFAULT_STOP_TIME, DEFAULT_STEP_SIZE, 1e-6))
+    let experiment = (DEFAULT_STOP_TIME, DEFAULT_STEP_SIZE, 1e-6);
+    ModelDescription::new("environment", MODEL_DESCRIPTION_TEXT, variables, experiment)
         .with_log_categories(MODEL_LOG_CATEGORIES)
         .with_enumerations(enumerations())
         .with_feedthrough(FEEDTHROUGH)
         .with_guid()
+        .with_design_point(&preset.name, &preset.description)
 }
 
 /// The Nevada preset (the FMU's built-in defaults): Flight 2.
