@@ -4,7 +4,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use controller_physics::Values;
+use controller_physics::{Params, Values};
+use fmi2::start_values;
 
 use crate::docs::index_html;
 use crate::package::FmuContents;
@@ -27,17 +28,36 @@ pub fn doc_sections(root: &Path) -> Result<Vec<Document>, String> {
     Ok(vec![Document::read(&doc_file(root))?])
 }
 
-/// The controller FMU: modelDescription.xml and documentation/index.html from the variable
-/// table with the built-in start values (the limits of the model's default aerobot), and
-/// the libraries (by FMI platform folder). No resources: the binary needs none.
-pub fn contents(binaries: BTreeMap<String, Vec<u8>>, doc_sections: &[Document]) -> FmuContents {
-    let md = controller_variables::description(&Values::default());
+/// The start values of the controller of `preset`'s aerobot (`None`: the model's default
+/// aerobot): its ratings (`Params::for_aerobot`), the other parameters the defaults.
+pub fn values(preset: Option<&aerobot_variables::Preset>) -> Values {
+    let params = preset.map(|p| Params::for_aerobot(&p.values.params)).unwrap_or_default();
+    Values { params, ..Values::default() }
+}
+
+/// The controller FMU for `preset`'s aerobot (`None`: `controller.fmu`, the built-in start
+/// values): modelDescription.xml and documentation/index.html from the variable table with
+/// [`values`] as start values (and the preset's name and description in the model's),
+/// the libraries (by FMI platform folder), and for a preset its start values in
+/// `resources/start-values.bin`, which the binary loads.
+pub fn contents(
+    preset: Option<&aerobot_variables::Preset>,
+    binaries: BTreeMap<String, Vec<u8>>,
+    doc_sections: &[Document],
+) -> FmuContents {
+    let values = values(preset);
+    let mut md = controller_variables::description(&values);
+    let mut resources = BTreeMap::new();
+    if let Some(p) = preset {
+        md = md.with_design_point(&p.name, &p.description);
+        resources.insert(start_values::FILE.to_string(), start_values::encode(&values));
+    }
     let html = index_html(&md, None, doc_sections);
     FmuContents {
         model_description: md,
         binaries,
         documentation: BTreeMap::from([("index.html".to_string(), html.into_bytes())]),
-        resources: BTreeMap::new(),
+        resources,
         extra: BTreeMap::new(),
     }
 }
@@ -51,7 +71,7 @@ pub fn build(
     build_platforms: impl FnOnce(&str, &str) -> Result<BTreeMap<String, Vec<u8>>, String>,
 ) -> Result<(), String> {
     let binaries = build_platforms(PACKAGE, CRATE_NAME)?;
-    let mut c = contents(binaries, &doc_sections(root)?);
+    let mut c = contents(None, binaries, &doc_sections(root)?);
     c.extra = crate::reference::extra_files(root, FMU_FILE.trim_end_matches(".fmu"))?;
     let out = target.join("fmu").join(FMU_FILE);
     let size = crate::package::write_fmu(&c, &out)?;
@@ -71,8 +91,26 @@ mod tests {
 
     #[test]
     fn guid_of_the_xml_is_the_binarys() {
-        let c = contents(BTreeMap::new(), &[]);
-        assert_eq!(c.model_description.guid, controller_variables::guid());
+        let c = contents(None, BTreeMap::new(), &[]);
+        assert_eq!(c.model_description.guid, controller_variables::guid(&Values::default()));
         assert_eq!(c.model_description.model_identifier, CRATE_NAME);
+        assert!(c.resources.is_empty(), "controller.fmu carries no start values");
+    }
+
+    #[test]
+    fn a_design_points_controller_carries_its_aerobots_ratings() {
+        let p = aerobot_variables::parse_preset(&testkit::preset_text("venus")).unwrap();
+        let c = contents(Some(&p), BTreeMap::new(), &[]);
+        let baked: Values =
+            start_values::decode(&c.resources[start_values::FILE], |v: &Values| v.params.check()).unwrap();
+        assert_eq!(baked, values(Some(&p)));
+        assert_eq!(baked.params.dp_sp_max, p.values.params.dp_sp_max);
+        assert_eq!(baked.params.dp_sp_min, p.values.params.dp_vent_linear);
+        assert_eq!(c.model_description.guid, controller_variables::guid(&baked));
+        assert_ne!(c.model_description.guid, controller_variables::guid(&Values::default()));
+        assert!(c.model_description.description.contains(&format!("design point: {}", p.name)));
+        let start =
+            |name: &str| c.model_description.variables.iter().find(|v| v.name == name).unwrap().start.clone();
+        assert_eq!(start("dP_SP_max"), Some(model_description::Value::Real(p.values.params.dp_sp_max)));
     }
 }

@@ -138,9 +138,9 @@ pub fn write(
     write_fmu_reporting(&c, &written[1], &format!("{source} (its site)"))?;
 
     let controller = build_platforms(crate::controller::PACKAGE, crate::controller::CRATE_NAME)?;
-    let c = crate::controller::contents(controller, &crate::controller::doc_sections(root)?);
+    let c = crate::controller::contents(Some(&parsed), controller, &crate::controller::doc_sections(root)?);
     written.push(dir.join(files.controller()));
-    write_fmu_reporting(&c, &written[2], &format!("{source} (its ratings are bound in the systems)"))?;
+    write_fmu_reporting(&c, &written[2], &format!("{source} (its aerobot's ratings)"))?;
 
     let flight = flight(&files, &absolute, &parsed.values.params);
     written.extend(write_systems(root, dir, dir, dir, &flight, package)?);

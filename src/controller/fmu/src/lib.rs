@@ -4,6 +4,9 @@
 //! `controller-physics`, the C ABI and the FMI state machine are `fmi2`, the variables are
 //! the table of `controller-variables`. This crate binds them:
 //!
+//! - start values: the built-in defaults (the limits of the model's default aerobot), or
+//!   a design point's ratings that `fmu-build --preset` baked into
+//!   `resources/start-values.bin` (the XML's start values and GUID follow the same values);
 //! - the outputs are a direct function of the inputs at the current time and of the state
 //!   committed at the last step ([`Controller::evaluate`]): a master that sets `z` and
 //!   reads `vent_cmd` at the same time gets the command for that altitude, also in
@@ -20,18 +23,26 @@ use std::sync::Arc;
 
 use controller_physics::{Controller, Values};
 use controller_variables as table;
-use fmi2::{Experiment, Fmi2Model, InstantiateContext, Logger, ProcessCache, SetOutcome, Step, StepOutcome};
+use fmi2::{DesignCache, Experiment, Fmi2Model, InstantiateContext, Logger, SetOutcome, Step, StepOutcome};
 use fmi2::{Table, TableModel};
 use model_description::{Entry, LogCategory, Value, Variable};
 use serde::{Deserialize, Serialize};
 
-/// The variable table, and the variables with the GUID, built once per process and
+/// The start values (a design point's ratings baked in `resources/start-values.bin` by
+/// `fmu-build --preset`, else the built-in defaults), their variables and GUID.
+type Design = fmi2::Design<Values>;
+
+/// The variable table, and the designs by resources directory, built once per process and
 /// released on unload (fmi2's `release_process_caches`).
 static TABLE: Table<Values> = Table::new(table::table);
-static DESIGN: ProcessCache<(Vec<Variable>, String)> = ProcessCache::new();
+static DESIGNS: DesignCache<Design> = DesignCache::new();
 
-fn design() -> Arc<(Vec<Variable>, String)> {
-    DESIGN.get_or_init(|| (table::variables(&Values::default()), table::guid()))
+fn design(resources: Option<&Path>) -> Result<Arc<Design>, String> {
+    DESIGNS.get(resources, |resources| {
+        let defaults = fmi2::start_values::read(resources, |v: &Values| v.params.check())?;
+        let md = table::description(&defaults);
+        Ok(Design::new(defaults, md, ()))
+    })
 }
 
 /// What a saved FMU state holds: every value, the committed law state and the time.
@@ -47,8 +58,9 @@ pub struct ControllerState {
 
 pub struct ControllerFmu {
     state: ControllerState,
-    /// The variables and GUID (shared by the process's instances).
-    design: Arc<(Vec<Variable>, String)>,
+    /// The start values (restored by fmi2Reset), variables and GUID (shared by the
+    /// process's instances of the FMU).
+    design: Arc<Design>,
 }
 
 impl TableModel for ControllerFmu {
@@ -76,16 +88,20 @@ impl TableModel for ControllerFmu {
 }
 
 impl ControllerFmu {
-    fn fresh() -> ControllerState {
-        ControllerState { values: Values::default(), law: Controller::new(), t: 0.0, fresh_inputs: true }
+    fn fresh(defaults: &Values) -> ControllerState {
+        ControllerState { values: defaults.clone(), law: Controller::new(), t: 0.0, fresh_inputs: true }
+    }
+
+    fn new(design: Arc<Design>) -> Self {
+        ControllerFmu { state: Self::fresh(&design.defaults), design }
     }
 }
 
 impl Fmi2Model for ControllerFmu {
     type State = ControllerState;
 
-    fn guid(_resources: Option<&Path>) -> Result<String, String> {
-        Ok(design().1.clone())
+    fn guid(resources: Option<&Path>) -> Result<String, String> {
+        Ok(design(resources)?.guid.clone())
     }
 
     fn log_categories() -> &'static [LogCategory] {
@@ -94,15 +110,15 @@ impl Fmi2Model for ControllerFmu {
 
     fn release_process_caches() {
         TABLE.release();
-        DESIGN.release();
+        DESIGNS.release();
     }
 
-    fn instantiate(_ctx: &InstantiateContext<'_>, _log: &mut Logger<'_>) -> Result<Self, String> {
-        Ok(ControllerFmu { state: Self::fresh(), design: design() })
+    fn instantiate(ctx: &InstantiateContext<'_>, _log: &mut Logger<'_>) -> Result<Self, String> {
+        Ok(Self::new(design(ctx.resources.as_deref())?))
     }
 
     fn variables(&self) -> &[Variable] {
-        &self.design.0
+        &self.design.variables
     }
 
     fmi2::table_get_set!();
@@ -131,7 +147,7 @@ impl Fmi2Model for ControllerFmu {
     }
 
     fn reset(&mut self, _log: &mut Logger<'_>) -> Result<(), String> {
-        self.state = Self::fresh();
+        self.state = Self::fresh(&self.design.defaults);
         Ok(())
     }
 
@@ -176,7 +192,7 @@ mod tests {
 
     /// A fresh instance with the inputs z, dP_SP and z_target set.
     fn with_inputs(z: f64, dp_sp: f64, z_target: f64) -> ControllerFmu {
-        let mut c = ControllerFmu { state: ControllerFmu::fresh(), design: design() };
+        let mut c = ControllerFmu::new(design(None).unwrap());
         for (name, x) in [("z", z), ("dP_SP", dp_sp), ("z_target", z_target)] {
             c.set_real(vr(name), x).unwrap();
         }
@@ -184,8 +200,31 @@ mod tests {
     }
 
     #[test]
+    fn baked_ratings_are_the_start_values_and_make_the_guid() {
+        let root = std::env::temp_dir().join(format!("controller-start-values-{}", std::process::id()));
+        let bake = |name: &str, values: &Values| {
+            let dir = root.join(name);
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join(fmi2::start_values::FILE), fmi2::start_values::encode(values)).unwrap();
+            dir
+        };
+        let mut values = Values::default();
+        values.params.dp_sp_max = 30_000.0;
+        let dir = bake("venus", &values);
+        let mut c = ControllerFmu::new(design(Some(&dir)).unwrap());
+        assert_eq!(c.get_real(vr("dP_SP_max")).unwrap(), 30_000.0);
+        assert_eq!(ControllerFmu::guid(Some(&dir)).unwrap(), table::guid(&values));
+        assert_ne!(ControllerFmu::guid(Some(&dir)).unwrap(), ControllerFmu::guid(None).unwrap());
+        // Baked values are checked as the parameters are at initialization.
+        values.params.deadband = 0.0;
+        let e = design(Some(&bake("bad", &values))).err().unwrap();
+        assert!(e.contains("deadband"), "{e}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
     fn non_finite_input_is_refused_by_name() {
-        let mut c = ControllerFmu { state: ControllerFmu::fresh(), design: design() };
+        let mut c = ControllerFmu::new(design(None).unwrap());
         let e = c.set_real(vr("z"), f64::NAN).unwrap_err();
         assert!(e.starts_with("z = NaN"), "{e}");
     }

@@ -81,7 +81,8 @@ pub const DEFAULT_STOP_TIME: f64 = 3600.0;
 pub const DEFAULT_STEP_SIZE: f64 = 1.0;
 
 /// The controller's model description with the start values of `values` and the GUID
-/// (SHA-256 of the XML written with an empty GUID).
+/// (SHA-256 of the XML written with an empty GUID). A design point's controller
+/// (`fmu-build --preset`) adds its name and description with `with_design_point`.
 pub fn description(values: &Values) -> ModelDescription {
     const TEXT: &str = "Altitude hold for the variable-altitude aerobot: vents to go up, pumps to go \
 down, with a deadband, hysteresis, a rate lead and the SP gauge limits (docs/controller.md)";
@@ -96,9 +97,9 @@ down, with a deadband, hysteresis, a rate lead and the SP gauge limits (docs/con
     .with_guid()
 }
 
-/// The GUID of the controller FMU (its start values are the built-in defaults).
-pub fn guid() -> String {
-    description(&Values::default()).guid
+/// The GUID of the controller FMU with the start values `values`.
+pub fn guid(values: &Values) -> String {
+    description(values).guid
 }
 
 #[cfg(test)]
