@@ -1,7 +1,8 @@
 """A partner's design point builds its whole system (docs/system.md, "A partner's design
 point"): `fmu-build --preset partner.toml --out DIR` writes the aerobot, its environment
-(the preset's site), the controller and the SSPs bound to the preset, whose shared values
-agree, and the closed loop flies in libcosim. A bad preset string fails the build naming it."""
+(the preset's site), the controller (its ratings) and the SSPs bound to the preset, whose
+shared values agree, each described by the preset, and the closed loop flies in libcosim.
+A bad preset string fails the build naming it."""
 
 import json
 import math
@@ -14,15 +15,17 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, SSD_NS as NS
+from conftest import FMU_DIR, ROOT, SSD_NS as NS, Instance, _load
 
 RUNNER = Path(__file__).with_name("master_run.py")
-# presets/nevada.toml with the partner's ground, payload and free lift.
+# presets/nevada.toml with the partner's ground, payload, free lift and SP rating (which
+# the controller must carry: the shared controller.fmu has the Nevada 14 kPa).
 CHANGES = {
     "z_ground = 1300.0": "z_ground = 1600.0",
     "z0 = 1300.0": "z0 = 1600.0",
     "m_payload = 26.5": "m_payload = 30.0",
     "free_lift0 = 0.42": "free_lift0 = 0.6",
+    "dp_sp_max = 14000.0": "dp_sp_max = 16000.0",
     'name = "Nevada prototype"': 'name = "Partner design"',
 }
 
@@ -86,8 +89,30 @@ def test_the_system_is_written_and_named_after_the_preset(system):
     names = sorted(p.name for p in system.iterdir())
     assert names == ["partner-closed-loop.ssp", "partner-controller.fmu", "partner-coupled.fmu",
                      "partner-environment.fmu", "partner-hold.ssp", "partner.fmu"]
-    for fmu in ["partner.fmu", "partner-environment.fmu"]:
-        assert "Partner design" in model_description(system / fmu).get("description"), fmu
+    # Each FMU's description is its model's, then the preset's name and description.
+    for fmu in ["partner.fmu", "partner-environment.fmu", "partner-controller.fmu", "partner-coupled.fmu"]:
+        text = model_description(system / fmu).get("description")
+        assert "design point: Partner design" in text and "The JPL/Aerostar subscale" in text, (fmu, text)
+
+
+def test_the_controller_carries_the_presets_ratings(system):
+    a = starts(model_description(system / "partner.fmu"))
+    root = model_description(system / "partner-controller.fmu")
+    c = starts(root)
+    assert float(c["dP_SP_max"]) == float(a["dP_SP_max"]) == 16000.0
+    assert float(c["dP_SP_min"]) == float(a["dP_vent_linear"])
+    # The binary loads the same values from its resources, and its GUID follows them.
+    with zipfile.ZipFile(system / "partner-controller.fmu") as z:
+        assert "resources/start-values.bin" in z.namelist()
+    shared = model_description(FMU_DIR / "controller.fmu")
+    assert root.get("guid") != shared.get("guid")
+
+
+def test_the_controller_binary_starts_from_the_ratings(system, tmp_path_factory):
+    fmu = _load(system / "partner-controller.fmu", tmp_path_factory)
+    with Instance(fmu, name="controller").initialize() as inst:
+        assert inst.get("dP_SP_max") == 16000.0
+        assert inst.get("dP_SP_min") == fmu.start("dP_SP_min")
 
 
 def test_the_aerobot_and_its_environment_share_the_site(system):
@@ -106,13 +131,14 @@ def test_the_aerobot_and_its_environment_share_the_site(system):
 
 def test_the_systems_bind_the_preset_and_carry_its_fmus(system):
     a = starts(model_description(system / "partner.fmu"))
+    controller = starts(model_description(system / "partner-controller.fmu"))
     for name in ["partner-hold", "partner-closed-loop"]:
         root, files = ssd(system / f"{name}.ssp")
         c = bindings(root, "controller")
-        # The controller's ratings are the aerobot's, its target as far above the ground
-        # as the Nevada flight's (1800 m over 1300 m).
-        assert float(c["dP_SP_max"]) == float(a["dP_SP_max"])
-        assert float(c["dP_SP_min"]) == float(a["dP_vent_linear"])
+        # The controller's ratings are the aerobot's (and its own start values), its target
+        # as far above the ground as the Nevada flight's (1800 m over 1300 m).
+        assert float(c["dP_SP_max"]) == float(a["dP_SP_max"]) == float(controller["dP_SP_max"])
+        assert float(c["dP_SP_min"]) == float(a["dP_vent_linear"]) == float(controller["dP_SP_min"])
         assert float(c["z_target"]) == 2100.0
         assert files["resources/partner-controller.fmu"] == (system / "partner-controller.fmu").read_bytes()
     root, files = ssd(system / "partner-closed-loop.ssp")
