@@ -46,6 +46,9 @@ def venus(fmu_dir: pathlib.Path, figures: pathlib.Path) -> dict[str, str]:
 
     vr, viv, _, veff = fly(Flight.builtin(fmu), vent_hours=1.0)
     pr, piv, _, peff = fly(Flight.builtin(fmu), pump_hours=4.0)
+    plots.shape_regimes(pr, "Shape regimes of the Venus aerobot pumped for 4 h (aerobot-venus.fmu)",
+                        figures / "shape-regimes.png")
+    shares = {name: float(np.mean(pr["shape_regime"] == value)) for value, name in plots.SHAPE_REGIMES.items()}
     zp_h = vr["zp_full"].sum() * STEP / 3600.0
     first_full = vr["time"][vr["zp_full"] > 0.5]
 
@@ -90,4 +93,9 @@ longitude by then, so its third local noon, and the pump, come {(cp0 - p0) / 60:
 {cp0 / DAY:.2f}); the two descents are up to {dz[k_d]:.0f} m apart (day {t[k_d] / DAY:.2f}), and after day 16 \
 they are again within {dz[late].max():.0f} m (median {np.median(dz[late]):.0f} m), night floats \
 {pump['after'] / 1000:.2f} and {c_after / 1000:.2f} km."""
-    return {"venus-25-days": text}
+    regimes = ", ".join(f"{name} {100 * share:.1f} %" for name, share in shares.items() if share > 0)
+    shape = (f"The figure: the 25-day Venus flight of examples/venus_25_days.py with a 4 h pump "
+             f"(`scripts/docs`), sampled once a minute: {regimes}. The pump takes the aerobot to "
+             f"{pr['z'].min() / 1000:.1f} km, far below the 52-62 km band of the design range, whose "
+             "flights meet no stand-in (\"Design range\").")
+    return {"venus-25-days": text, "shape-regimes": shape}

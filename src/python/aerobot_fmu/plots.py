@@ -320,3 +320,31 @@ def nevada_vent_pump(res: np.ndarray, none: np.ndarray, no_pump: np.ndarray,
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+#: The FMU's `shape_regime` values and their names (docs/model-shape.md, "Regimes").
+SHAPE_REGIMES = {1: "full", 2: "slack", 3: "transition", 4: "necked", 5: "stand-in"}
+
+
+def shape_regimes(res: np.ndarray, title: str, path: Any) -> None:
+    """The envelope's shape regimes met by a flight: the top drag area against the displaced
+    volume, and the altitude over time, each sample coloured by its `shape_regime`."""
+    plt = _plt()
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    t_day = res["time"] / 86_400.0
+    for value, name in SHAPE_REGIMES.items():
+        m = res["shape_regime"] == value
+        if m.any():
+            ax[0].plot(res["V_total"][m], res["A_top"][m], ".", ms=2, color=f"C{value - 1}", label=name)
+            ax[1].plot(t_day[m], res["z"][m] / 1000.0, ".", ms=1, color=f"C{value - 1}", label=name)
+    ax[0].set_xlabel("displaced volume V_total [m3]")
+    ax[0].set_ylabel("top drag area A_top [m2]")
+    ax[1].set_xlabel("time [Earth days]")
+    ax[1].set_ylabel("altitude [km]")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8, markerscale=6, loc="best")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
