@@ -8,7 +8,8 @@ Every number in the docs that a command produces sits in a generated block,
     <!-- /docs:NAME -->
 
 in README.md, examples/README.md or docs/*.md. This script flies the examples' flights and
-campaigns at their documented settings (the campaigns seeded), renders each block's text
+campaigns at their documented settings (the campaigns seeded), runs the environment crate's
+table example, renders each block's text
 and writes it between its markers, writes the figures to docs/figures/ and the shipped
 synthetic telemetry to examples/data/. With --check it writes nothing in the tree: it
 renders everything into a temporary folder and fails, listing them, when a block's text,
@@ -33,6 +34,7 @@ sys.path.insert(0, str(ROOT / "src" / "python"))  # this checkout's package
 sys.path.insert(0, str(ROOT / "scripts"))
 
 import docs_campaigns  # noqa: E402
+import docs_environment  # noqa: E402
 import docs_flights  # noqa: E402
 import docs_venus  # noqa: E402
 
@@ -56,6 +58,7 @@ def generate(fmu_dir: pathlib.Path, figures: pathlib.Path, telemetry: pathlib.Pa
         ("sensitivity", lambda: docs_campaigns.sensitivity(fmu_dir, figures)),
         ("telemetry", lambda: docs_campaigns.telemetry(fmu_dir, telemetry) or {}),
         ("calibration", lambda: docs_campaigns.calibration(fmu_dir, figures, telemetry)),
+        ("environment table", lambda: docs_environment.environment(ROOT)),
     ]
     for what, run in steps:
         tic = time.perf_counter()
