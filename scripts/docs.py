@@ -9,7 +9,7 @@ Every number in the docs that a command produces sits in a generated block,
 
 in README.md, examples/README.md or docs/*.md. This script flies the examples' flights and
 campaigns at their documented settings (the campaigns seeded), runs the environment crate's
-table example, renders each block's text
+table example and the SSP systems in the masters, renders each block's text
 and writes it between its markers, writes the figures to docs/figures/ and the shipped
 synthetic telemetry to examples/data/. With --check it writes nothing in the tree: it
 renders everything into a temporary folder and fails, listing them, when a block's text,
@@ -36,6 +36,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 import docs_campaigns  # noqa: E402
 import docs_environment  # noqa: E402
 import docs_flights  # noqa: E402
+import docs_systems  # noqa: E402
 import docs_venus  # noqa: E402
 
 FIGURES = ROOT / "docs" / "figures"
@@ -59,6 +60,7 @@ def generate(fmu_dir: pathlib.Path, figures: pathlib.Path, telemetry: pathlib.Pa
         ("telemetry", lambda: docs_campaigns.telemetry(fmu_dir, telemetry) or {}),
         ("calibration", lambda: docs_campaigns.calibration(fmu_dir, figures, telemetry)),
         ("environment table", lambda: docs_environment.environment(ROOT)),
+        ("systems in the masters", lambda: docs_systems.masters(fmu_dir)),
     ]
     for what, run in steps:
         tic = time.perf_counter()
