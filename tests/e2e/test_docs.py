@@ -1,8 +1,8 @@
 """The documented numbers and figures are those of today's FMUs (README.md, "Two commands").
 
 `scripts/docs --check` flies the examples' flights and campaigns at their documented
-settings (the campaigns seeded, the Monte Carlo serially: the same rows as on Dask) and
-fails when a generated block of README.md, examples/README.md or docs/*.md, a figure of
+settings (the campaigns seeded, the Monte Carlo serially: the same rows as on Dask), runs
+the environment crate's table example and the SSP systems in libcosim, and fails when a generated block of README.md, examples/README.md or docs/*.md, a figure of
 docs/figures/ or the shipped synthetic telemetry differs from the fresh run. About 30 s.
 """
 
