@@ -6,7 +6,7 @@
 //! real!(input  VR, "name", field.path, "unit", _, [min?, max?], "description")
 //! real!(output VR, "name", field.path, "unit", _, "description")
 //! boolean!(param | output VR, "name", field.path, "description")
-//! integer!(output VR, "name", field.path, [min?, max?], "description")
+//! integer!(param | output VR, "name", field.path, [min?, max?], "description")
 //! enumeration!(param VR, "name", field.path, TYPE_NAME, from_i32, "description")
 //! enumeration!(output VR, "name", field.path, TYPE_NAME, "description")
 //! string!(param VR, "name", field.path, set_checked, "description")
@@ -127,14 +127,22 @@ macro_rules! enumeration {
     };
 }
 
-/// An Integer output (a field of an integer-like type, read `as i32`), with an optional
-/// declared range (see the module docs).
+/// An Integer parameter (an `i32` field) or output (a field of an integer-like type, read
+/// `as i32`), with an optional declared range (see the module docs).
 #[macro_export]
 macro_rules! integer {
-    (output $vr:literal, $name:literal, $($f:ident).+, [$($min:expr)?, $($max:expr)?], $desc:expr) => {
-        $crate::__entry!($vr, $name, $($f).+, Output, Discrete, None, None,
+    (@entry $vr:literal, $name:literal, $($f:ident).+, [$($min:expr)?, $($max:expr)?], $desc:expr,
+     $caus:ident, $var:ident, $set:expr) => {
+        $crate::__entry!($vr, $name, $($f).+, $caus, $var, None, None,
                          $crate::__bound!($($min)?), $crate::__bound!($($max)?), $desc,
-                         $crate::Access::Integer { get: |v| v.$($f).+ as i32, set: None })
+                         $crate::Access::Integer { get: |v| v.$($f).+ as i32, set: $set })
+    };
+    (param $vr:literal, $name:literal, $($f:ident).+, [$($min:expr)?, $($max:expr)?], $desc:expr) => {
+        $crate::integer!(@entry $vr, $name, $($f).+, [$($min)?, $($max)?], $desc, Parameter, Fixed,
+                         Some(|v, x| v.$($f).+ = x))
+    };
+    (output $vr:literal, $name:literal, $($f:ident).+, [$($min:expr)?, $($max:expr)?], $desc:expr) => {
+        $crate::integer!(@entry $vr, $name, $($f).+, [$($min)?, $($max)?], $desc, Output, Discrete, None)
     };
 }
 

@@ -56,6 +56,13 @@ pub struct Site {
     pub wind_east_ref: f64,
     pub wind_north_ref: f64,
     pub wind_up_ref: f64,
+    /// The stochastic vertical wind added to `wind_up_ref` at every height
+    /// (`environment_physics::vertical_wind`): its rms [m/s] (`wind_up_rms`; 0 = none),
+    /// its integral autocorrelation time [s] (`wind_up_time_scale`) and the seed of its
+    /// random stream (`wind_up_seed`). A function of the seed and the time alone.
+    pub wind_up_rms: f64,
+    pub wind_up_time_scale: f64,
+    pub wind_up_seed: i32,
     /// Reference height above the ground of the wind values [m] (`wind_z_ref`; Earth).
     pub wind_z_ref: f64,
     /// Power-law exponent of the horizontal wind with height (`wind_shear_exponent`;
@@ -94,6 +101,9 @@ impl Site {
             wind_east_ref: 0.0,
             wind_north_ref: 0.0,
             wind_up_ref: 0.0,
+            wind_up_rms: 0.0,
+            wind_up_time_scale: 1800.0,
+            wind_up_seed: 0,
             wind_z_ref: 10.0,
             wind_shear_exponent: 0.0,
         }

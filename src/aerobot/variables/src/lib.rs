@@ -11,7 +11,7 @@
 //! block; no other variable is renumbered.
 
 use aerobot_physics::{EnvironmentSource, ExternalConvection, ModelValues, Planet, ShapeRegime, ThermalInit};
-use model_description::{boolean, enumeration, real, string};
+use model_description::{boolean, enumeration, integer, real, string};
 use model_description::{Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription, Value};
 
 pub use aerobot_physics::preset::{ExperimentOverride, Preset};
@@ -82,7 +82,7 @@ fn set_start_utc(v: &mut ModelValues, x: &str) -> Result<(), String> {
 // path in ModelValues, unit, display unit (`_` for none), [min, max], description.
 
 /// The table, in declaration order (the order of ModelVariables and of the docs).
-static TABLE: [Entry<ModelValues>; 118] = [
+static TABLE: [Entry<ModelValues>; 121] = [
     // --- inputs (docs/requirements.md section 4; start values are the standalone defaults) ---------
     real!(input 1, "pump_cmd", inputs.pump_cmd, "1", "%", [0.0, 1.0],
         "Pump command, fraction of the rated pump volume flow V_dot_pump (paper Eq. 3)"),
@@ -156,6 +156,12 @@ static TABLE: [Entry<ModelValues>; 118] = [
         "Northward wind at wind_z_ref above the ground (Earth, built-in environment); on Venus added to the built-in profile"),
     real!(param 134, "wind_up_ref", params.site.wind_up_ref, "m/s", _, [,],
         "Upward wind at every height (built-in environment)"),
+    real!(param 137, "wind_up_rms", params.site.wind_up_rms, "m/s", _, [0.0,],
+        "Rms of the stochastic vertical wind added to wind_up_ref at every height (built-in environment; 0 = none; VEGA balloons: about 1 m/s, downdrafts to 3.5 m/s)"),
+    real!(param 138, "wind_up_time_scale", params.site.wind_up_time_scale, "s", _, [0.0,],
+        "Integral autocorrelation time of the stochastic vertical wind (built-in environment)"),
+    integer!(param 139, "wind_up_seed", params.site.wind_up_seed, [,],
+        "Seed of the stochastic vertical wind's random stream (built-in environment): the wind is a function of the seed and the time alone"),
     real!(param 135, "wind_z_ref", params.site.wind_z_ref, "m", _, [0.0,],
         "Height above the ground where wind_east_ref and wind_north_ref hold (Earth, built-in environment)"),
     real!(param 136, "wind_shear_exponent", params.site.wind_shear_exponent, "1", _, [0.0, 1.0],

@@ -33,6 +33,7 @@ pub mod earth;
 pub mod solar;
 pub mod time;
 pub mod venus;
+pub mod vertical_wind;
 
 use std::fmt;
 
@@ -217,6 +218,18 @@ impl Environment {
             "must be within 0-1",
         )?;
         check("wind_scale", p.wind_scale, true, "must be finite")?;
+        check(
+            "wind_up_rms",
+            p.wind_up_rms,
+            p.wind_up_rms >= 0.0,
+            "must be >= 0 (m/s; 0 = no stochastic vertical wind)",
+        )?;
+        check(
+            "wind_up_time_scale",
+            p.wind_up_time_scale,
+            p.wind_up_time_scale > 0.0,
+            "must be positive (s)",
+        )?;
         // start_utc is parsed on both planets, so a bad string is refused on either.
         let start = time::parse_iso8601(&p.start_utc)
             .map_err(|e| EnvError::StartUtc { value: p.start_utc.clone(), reason: e.reason })?;
@@ -348,7 +361,6 @@ impl Environment {
                 let f = earth::wind_profile_factor(z, p.z_ground, p.wind_z_ref, p.wind_shear_exponent);
                 s.wind_east = p.wind_east_ref * f;
                 s.wind_north = p.wind_north_ref * f;
-                s.wind_up = p.wind_up_ref;
             }
             Planet::Venus => {
                 let lst = venus::local_solar_time(t, lon, p.local_solar_time0, p.lon0);
@@ -362,8 +374,12 @@ impl Environment {
                 let (u, v) = venus::wind(z, lat);
                 s.wind_east = p.wind_scale * u + p.wind_east_ref;
                 s.wind_north = p.wind_scale * v + p.wind_north_ref;
-                s.wind_up = p.wind_up_ref;
             }
+        }
+        // Added only when on, so that with it off the wind is wind_up_ref's own bits.
+        s.wind_up = p.wind_up_ref;
+        if p.wind_up_rms != 0.0 {
+            s.wind_up += vertical_wind::vertical_wind(p.wind_up_rms, p.wind_up_time_scale, p.wind_up_seed, t);
         }
         Ok(s)
     }

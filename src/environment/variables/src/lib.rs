@@ -17,7 +17,7 @@
 
 use aerobot_variables::{planet_from_i32, PLANET_TYPE};
 use environment_physics::{Params, Sample};
-use model_description::{boolean, enumeration, real, string};
+use model_description::{boolean, enumeration, integer, real, string};
 use model_description::{Entry, EnumerationType, Feedthrough, LogCategory, ModelDescription, Value};
 
 pub use model_description::GENERATION_TOOL;
@@ -126,7 +126,7 @@ fn set_start_utc(v: &mut EnvValues, x: &str) -> Result<(), String> {
 /// `fmi2ExitInitializationMode`, with a message naming the parameter and its value).
 /// `z`'s min and max are the planet's atmosphere's altitudes ([`z_range`]), set by
 /// [`description`] for the preset's planet.
-static TABLE: [Entry<EnvValues>; 38] = [
+static TABLE: [Entry<EnvValues>; 41] = [
     // --- inputs: the aerobot's position (its outputs of the same names) -------------
     real!(input 1, "z", inputs.z, "m", "km",
         "Altitude of the aerobot (sea level on Earth, 6051.8 km radius on Venus): the aerobot's output z; min and max are where the planet's atmosphere ends (US 1976 -5..86 km, VIRA 0..100 km); below z_ground (Earth) the environment at the ground, below_ground raised"),
@@ -175,6 +175,12 @@ static TABLE: [Entry<EnvValues>; 38] = [
         "Power-law exponent of the horizontal wind with height, 0-1 (0 = constant wind, 1/7 = neutral open terrain); Earth"),
     real!(param 117, "wind_scale", params.wind_scale, "1", _,
         "Multiplies the Venus zonal and meridional wind profiles; Venus"),
+    real!(param 121, "wind_up_rms", params.wind_up_rms, "m/s", _, [0.0,],
+        "Rms of the stochastic vertical wind added to wind_up_ref at every height (0 = none; VEGA balloons: about 1 m/s, downdrafts to 3.5 m/s)"),
+    real!(param 122, "wind_up_time_scale", params.wind_up_time_scale, "s", _, [0.0,],
+        "Integral autocorrelation time of the stochastic vertical wind"),
+    integer!(param 123, "wind_up_seed", params.wind_up_seed, [,],
+        "Seed of the stochastic vertical wind's random stream: the wind is a function of the seed and the time alone"),
     // --- outputs: the aerobot's environment inputs, one to one -------------------------
     real!(output 200, "E_solar_direct", outputs.e_solar_direct, "W/m2", _,
         "Direct solar beam normal to the sun (the aerobot's input E_solar_direct); 0 at night, 0 on Venus (the paper applies its sunlight as diffuse)"),
