@@ -18,6 +18,9 @@
  *              (environment = builtin, where the sun and flux inputs are not read)
  *   change+get the same, then the fmi2GetReal of 10 outputs
  *
+ * With NOUT=n (1..10) in the environment the +get cases read the first n of those outputs (NOUT=1:
+ * z alone, what a master recording one state output reads).
+ *
  * Prints the mean per step of each run and the median over RUNS (5) runs, in microseconds
  * (CLOCK_MONOTONIC). Build: cc -O2 -o dostep_timing benches/dostep_timing.c -ldl
  *
@@ -57,7 +60,7 @@ static const fmi2ValueReference outs[10] = {200, 201, 214, 215, 220, 221, 230, 2
 __attribute__((noinline)) static void timed_case(fmi2Component c, fmi2DoStepTYPE *do_step, fmi2GetRealTYPE *get_real,
                                                  fmi2SetRealTYPE *set_real, int get, int change, int environment,
                                                  fmi2ValueReference changed_vr, double base, double t,
-                                                 long steps) {
+                                                 long steps, size_t nout) {
     double v[10];
     for (long i = 0; i < steps; i++, t += 1.0) {
         if (change) {
@@ -65,7 +68,7 @@ __attribute__((noinline)) static void timed_case(fmi2Component c, fmi2DoStepTYPE
             CHECK(set_real(c, &changed_vr, 1, &u));
         }
         CHECK(do_step(c, t, 1.0, 1));
-        if (get) CHECK(get_real(c, outs, 10, v));
+        if (get) CHECK(get_real(c, outs, nout, v));
     }
 }
 
@@ -112,6 +115,11 @@ int main(int argc, char **argv) {
     if (!fmu_load(&f, argv[1])) return 2;
     fmu_log_from = fmi2Discard;
 
+    size_t nout = getenv("NOUT") ? (size_t)atoi(getenv("NOUT")) : 10;
+    if (nout < 1 || nout > 10) {
+        fprintf(stderr, "error: NOUT must be 1..10\n");
+        return 1;
+    }
     const fmi2ValueReference env_vr = 104;
     const fmi2ValueReference changed_vr = environment == 2 ? 6 /* E_ir_down */ : 2 /* vent_cmd */;
     double per_step[NCASES][MAXRUNS];
@@ -143,7 +151,7 @@ int main(int argc, char **argv) {
             } else {
                 double t0 = now();
                 timed_case(c, f.DoStep, f.GetReal, f.SetReal, k == 1 || k == 3, k >= 2, environment, changed_vr, base,
-                           t, steps);
+                           t, steps, nout);
                 per_step[k][r] = (now() - t0) / steps * 1e6;
             }
             CHECK(f.GetReal(c, outs, 1, &z_end[k]));
