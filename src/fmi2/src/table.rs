@@ -33,7 +33,14 @@ impl<V> Table<V> {
 
     /// The entry of value reference `vr`, or the error naming it.
     pub fn entry(&self, vr: u32) -> Result<&'static Entry<V>, String> {
-        self.row(vr).map(|row| &(self.entries)()[row]).ok_or_else(|| format!("unknown value reference {vr}"))
+        self.row_entry(vr).map(|(_, e)| e)
+    }
+
+    /// The row and the entry of value reference `vr`, or the error naming it.
+    pub fn row_entry(&self, vr: u32) -> Result<(usize, &'static Entry<V>), String> {
+        self.row(vr)
+            .map(|row| (row, &(self.entries)()[row]))
+            .ok_or_else(|| format!("unknown value reference {vr}"))
     }
 
     /// Releases the index (from `Fmi2Model::release_process_caches`).
@@ -52,8 +59,9 @@ pub trait TableModel {
     /// The values the entries read.
     fn values(&self) -> &Self::Values;
 
-    /// Called before an output is read: brings the outputs up to date.
-    fn update_outputs(&mut self) -> Result<(), String> {
+    /// Called before the output in `row` of [`TABLE`](Self::TABLE) is read: brings it up to
+    /// date (a model may bring up more, or only what that output needs).
+    fn update_outputs(&mut self, _row: usize) -> Result<(), String> {
         Ok(())
     }
 
@@ -62,11 +70,11 @@ pub trait TableModel {
     fn write(&mut self, e: &'static Entry<Self::Values>, value: Value) -> Result<SetOutcome, String>;
 }
 
-/// The entry of `vr`, with the outputs brought up to date if it is one.
+/// The entry of `vr`, brought up to date if it is an output.
 fn prepare_read<M: TableModel>(m: &mut M, vr: u32) -> Result<&'static Entry<M::Values>, String> {
-    let e = M::TABLE.entry(vr)?;
+    let (row, e) = M::TABLE.row_entry(vr)?;
     if e.causality == Causality::Output {
-        m.update_outputs()?;
+        m.update_outputs(row)?;
     }
     Ok(e)
 }

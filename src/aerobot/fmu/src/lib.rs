@@ -126,6 +126,30 @@ fn attach_clock(sim: &mut Simulation) -> Result<(), String> {
     Ok(())
 }
 
+/// How much of `state.values.outputs` is the simulation's at its current time, in
+/// increasing order.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Current {
+    Nothing,
+    /// The outputs that are state components (`Simulation::state_outputs`).
+    State,
+    All,
+}
+
+/// The bit of `e`'s row of the variable table in a `u128` set of rows.
+fn row_bit(e: &Entry<ModelValues>) -> u128 {
+    TABLE.row(e.value_reference).map_or(0, |row| 1u128 << row)
+}
+
+/// The rows of the outputs that are state components: read alone, they need no
+/// evaluation of the right-hand side.
+fn state_output_rows() -> u128 {
+    let state = |e: &&Entry<ModelValues>| {
+        e.causality == Causality::Output && aerobot_physics::simulation::is_state_output(e.name)
+    };
+    table::table().iter().filter(state).fold(0, |rows, e| rows | row_bit(e))
+}
+
 /// One FMU instance.
 pub struct Aerobot {
     /// The start values (restored by fmi2Reset), variables and GUID.
@@ -134,10 +158,13 @@ pub struct Aerobot {
     /// Before exitInitializationMode: the initial state computed for outputs read in
     /// initialization mode, reused by exitInitializationMode while nothing was set since.
     provisional: Option<Simulation>,
-    /// `state.values.outputs` holds the simulation's outputs at its current time. A doStep
-    /// leaves them to be computed when the importer first reads an output
-    /// (`Simulation::try_outputs`, once per communication point).
-    outputs_current: bool,
+    /// How much of `state.values.outputs` holds the simulation's outputs at its current
+    /// time. A doStep leaves them to be written when the importer first reads an output: a
+    /// state output from the state alone, any other by one evaluation that computes them
+    /// all (`Simulation::try_outputs`, once per communication point).
+    current: Current,
+    /// The rows of the state outputs ([`state_output_rows`]).
+    state_rows: u128,
     /// The inputs (a bit per variable-table row) whose last set value was outside their
     /// range: a clamp is reported once per excursion, when it begins.
     clamped: u128,
@@ -159,16 +186,21 @@ impl Aerobot {
     }
 
     /// Outputs read before the simulation runs are those of the initial state; after a
-    /// step, those at its end, computed on the first read.
-    fn refresh_outputs(&mut self) -> Result<(), String> {
-        if self.outputs_current {
+    /// step, those at its end, written on the first read of the output in the row of
+    /// `bit`: the state outputs alone when it is one of them, else all.
+    fn refresh_outputs(&mut self, bit: u128) -> Result<(), String> {
+        let needed = if self.state_rows & bit != 0 { Current::State } else { Current::All };
+        if self.current >= needed {
             return Ok(());
         }
         if let Some(sim) = &self.state.sim {
             // The message names the output or state that cannot be evaluated.
-            self.state.values.outputs =
-                *sim.try_outputs().map_err(|e| format!("at t = {} s: {e}", sim.time()))?;
-            self.outputs_current = true;
+            let at = |e| format!("at t = {} s: {e}", sim.time());
+            match needed {
+                Current::All => self.state.values.outputs = *sim.try_outputs().map_err(at)?,
+                _ => sim.state_outputs(&mut self.state.values.outputs).map_err(at)?,
+            }
+            self.current = needed;
         } else {
             let outputs = *self
                 .initial_simulation()
@@ -189,8 +221,8 @@ impl TableModel for Aerobot {
         &self.state.values
     }
 
-    fn update_outputs(&mut self) -> Result<(), String> {
-        self.refresh_outputs()
+    fn update_outputs(&mut self, row: usize) -> Result<(), String> {
+        self.refresh_outputs(1u128 << row)
     }
 
     fn write(&mut self, e: &'static Entry<ModelValues>, value: Value) -> Result<SetOutcome, String> {
@@ -205,7 +237,7 @@ impl TableModel for Aerobot {
                 let lo = e.min.unwrap_or(f64::NEG_INFINITY);
                 let hi = e.max.unwrap_or(f64::INFINITY);
                 let c = x.clamp(lo, hi);
-                let bit = TABLE.row(e.value_reference).map_or(0, |row| 1u128 << row);
+                let bit = row_bit(e);
                 if c != x && self.clamped & bit == 0 {
                     outcome = SetOutcome::Clamped(format!(
                         "{} = {x:?} is outside {lo:?}..{hi:?}: clamped to {c:?} (reported once until a value \
@@ -354,7 +386,8 @@ impl Fmi2Model for Aerobot {
             state: AerobotState { values: design.defaults.clone(), sim: None, start_time: 0.0 },
             design,
             provisional: None,
-            outputs_current: false,
+            current: Current::Nothing,
+            state_rows: state_output_rows(),
             clamped: 0,
         })
     }
@@ -381,7 +414,7 @@ impl Fmi2Model for Aerobot {
         self.initial_simulation()?;
         let sim = self.provisional.take().expect("built by initial_simulation");
         self.state.values.outputs = *sim.outputs();
-        self.outputs_current = true;
+        self.current = Current::All;
         let i = &self.state.values.inputs;
         let source = match sim.environment() {
             Some(env) => env.describe(),
@@ -429,7 +462,7 @@ impl Fmi2Model for Aerobot {
         };
         match sim.step_to(step.t_end, &self.state.values.inputs) {
             Ok(report) => {
-                self.outputs_current = false;
+                self.current = Current::Nothing;
                 log_report(log, &report, step.t_end, sim);
                 StepOutcome::Ok
             }
@@ -441,6 +474,7 @@ impl Fmi2Model for Aerobot {
             // time, the outputs there (finite, sp_burst raised).
             Err(e @ StepError::SpBurst { t, .. }) => {
                 self.state.values.outputs = *sim.outputs();
+                self.current = Current::All;
                 StepOutcome::Discard { reason: e.to_string(), terminate: true, reached: Some(t) }
             }
             // The physics could not be integrated: fmi2Discard at the last good time.
@@ -451,7 +485,7 @@ impl Fmi2Model for Aerobot {
     fn reset(&mut self, _log: &mut Logger<'_>) -> Result<(), String> {
         self.state = AerobotState { values: self.design.defaults.clone(), sim: None, start_time: 0.0 };
         self.provisional = None;
-        self.outputs_current = false;
+        self.current = Current::Nothing;
         self.clamped = 0;
         Ok(())
     }
@@ -463,7 +497,7 @@ impl Fmi2Model for Aerobot {
     fn set_state(&mut self, state: &Self::State) {
         self.state = state.clone();
         self.provisional = None;
-        self.outputs_current = false;
+        self.current = Current::Nothing;
     }
 
     fn serialize_state(state: &Self::State, out: &mut Vec<u8>) {

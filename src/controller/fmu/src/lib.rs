@@ -72,7 +72,7 @@ impl TableModel for ControllerFmu {
         &self.state.values
     }
 
-    fn update_outputs(&mut self) -> Result<(), String> {
+    fn update_outputs(&mut self, _row: usize) -> Result<(), String> {
         if self.state.fresh_inputs {
             let s = &mut self.state;
             s.values.outputs = s.law.evaluate(&s.values.params, s.t, &s.values.inputs)?;

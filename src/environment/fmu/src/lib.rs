@@ -127,7 +127,7 @@ impl TableModel for EnvironmentFmu {
         &self.state.values
     }
 
-    fn update_outputs(&mut self) -> Result<(), String> {
+    fn update_outputs(&mut self, _row: usize) -> Result<(), String> {
         // In initialization mode the outputs are those of the start time.
         if !self.state.initialized {
             self.evaluate(self.state.start_time)

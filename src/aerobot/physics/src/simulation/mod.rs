@@ -55,6 +55,7 @@ mod validate;
 
 pub use crate::errors::{ModelError, RhsError};
 pub use launch::shape_table_for;
+pub use outputs::is_state_output;
 pub use report::{InputWarnings, StepError, StepReport, TableWidening};
 pub use saved::SavedSimulation;
 use validate::same_inputs;

@@ -2,32 +2,68 @@
 
 use super::*;
 
+/// The state's components by name: the outputs they are ([`write_state_outputs`]).
+const STATE_NAMES: [&str; N] = [
+    "z",
+    "v_z",
+    "lat",
+    "lon",
+    "v_east",
+    "v_north",
+    "T1",
+    "T2",
+    "T3",
+    "T4",
+    "T_ZP",
+    "T_SP",
+    "m_ZP",
+    "m_SP",
+    "pump_energy",
+];
+
+/// Whether the output `name` is a component of the state, written from it alone
+/// ([`Simulation::state_outputs`]).
+pub fn is_state_output(name: &str) -> bool {
+    STATE_NAMES.contains(&name)
+}
+
+/// A state that is not finite is an error naming the component.
+fn check_finite(y: &[f64; N]) -> Result<(), RhsError> {
+    // (the common case in one pass without a search: every communication point checks)
+    if y.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    let i = (0..N).find(|&i| !y[i].is_finite()).unwrap_or_default();
+    Err(RhsError::NotFinite { name: STATE_NAMES[i], value: y[i] })
+}
+
+/// The outputs that are the state's components (angles in degrees, the longitude wrapped),
+/// written once for [`Simulation::compute_outputs`] and [`Simulation::state_outputs`].
+fn write_state_outputs(y: &[f64; N], o: &mut Outputs) {
+    o.z = y[Z];
+    o.v_z = y[VZ];
+    o.lat = y[LAT].to_degrees();
+    o.lon = wrap_lon_deg(y[LON]);
+    o.v_east = y[VE];
+    o.v_north = y[VN];
+    o.t1 = y[T1];
+    o.t2 = y[T1 + 1];
+    o.t3 = y[T1 + 2];
+    o.t4 = y[T1 + 3];
+    o.t_zp = y[TZP];
+    o.t_sp = y[TSP];
+    o.m_zp = y[MZP];
+    o.m_sp = y[MSP];
+    o.pump_energy = y[EPUMP];
+}
+
 impl Simulation {
     /// The reported Boolean outputs at the current state ([`Flags`]): the gas state, the
     /// pump's flow and (with the built-in environment) the sun, without the shape or the heat
     /// flows. A state that is not finite is an error naming the component.
     pub(super) fn flags(&self, memo: Option<&Memo>) -> Result<Flags, RhsError> {
-        const NAMES: [&str; N] = [
-            "z",
-            "v_z",
-            "lat",
-            "lon",
-            "v_east",
-            "v_north",
-            "T1",
-            "T2",
-            "T3",
-            "T4",
-            "T_ZP",
-            "T_SP",
-            "m_ZP",
-            "m_SP",
-            "pump_energy",
-        ];
         let y = &self.core.y;
-        if let Some(i) = (0..N).find(|&i| !y[i].is_finite()) {
-            return Err(RhsError::NotFinite { name: NAMES[i], value: y[i] });
-        }
+        check_finite(y)?;
         let ctx = Ctx { memo, ..self.ctx() };
         ctx.check_state(y)?;
         let (inputs, atm) = match ctx.env {
@@ -54,27 +90,25 @@ impl Simulation {
         })
     }
 
+    /// Writes into `o` the outputs that are the state's components ([`is_state_output`]),
+    /// the same bits [`try_outputs`](Self::try_outputs) gives them, without evaluating the
+    /// right-hand side; the others are left as they are. A state that is not finite, or
+    /// that no evaluation accepts (a mass or temperature not positive), is an error.
+    pub fn state_outputs(&self, o: &mut Outputs) -> Result<(), RhsError> {
+        let y = &self.core.y;
+        check_finite(y)?;
+        self.ctx().check_state(y)?;
+        write_state_outputs(y, o);
+        Ok(())
+    }
+
     pub(super) fn compute_outputs(&self) -> Result<Outputs, RhsError> {
         let y = &self.core.y;
         let modes = self.core.modes;
         let e = self.ctx().evaluate_with(modes, y, self.core.t, Purpose::Outputs)?;
         let gs = e.gas;
         let (dp_sp, dp_zp) = gauge_pressures(&gs, e.atm.p);
-        let o = Outputs {
-            z: y[Z],
-            v_z: y[VZ],
-            lat: y[LAT].to_degrees(),
-            lon: wrap_lon_deg(y[LON]),
-            v_east: y[VE],
-            v_north: y[VN],
-            t1: y[T1],
-            t2: y[T1 + 1],
-            t3: y[T1 + 2],
-            t4: y[T1 + 3],
-            t_zp: y[TZP],
-            t_sp: y[TSP],
-            m_zp: y[MZP],
-            m_sp: y[MSP],
+        let mut o = Outputs {
             p_sp: gs.p_sp,
             dp_sp,
             dp_zp,
@@ -91,7 +125,6 @@ impl Simulation {
             mdot_pump: e.transfer.mdot_pump,
             mdot_vent: e.transfer.mdot_vent,
             pump_power: e.transfer.pump_power,
-            pump_energy: y[EPUMP],
             a_top: e.shape.a_top,
             a_side: e.shape.a_side,
             shape_regime: ShapeRegime::of(&e.shape),
@@ -114,7 +147,9 @@ impl Simulation {
             h_ext: e.external_films[3].h,
             ra_ext: e.external_films[3].ra,
             re_ext: e.external_films[3].re,
+            ..Outputs::default()
         };
+        write_state_outputs(y, &mut o);
         // An output is never handed out infinite or NaN: the step fails instead.
         for (name, value) in o.reals() {
             if !value.is_finite() {
