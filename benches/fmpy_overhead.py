@@ -26,7 +26,7 @@ aerobot's instantiation + initialization (which builds the shape table) is timed
 own as well, since it dominates a run this short.
 
 Usage: benches/fmpy_overhead.py [--aerobot <target>/fmu/aerobot.fmu]
-       [--trivial <target>/fmu/trivial.fmu] [--steps 2000] [--rounds 7] [--warmup 3600]
+       [--trivial <target>/bench/trivial.fmu] [--steps 2000] [--rounds 7] [--warmup 3600]
        [--sim-rounds 5]
 """
 
@@ -211,7 +211,7 @@ def part2(dirs, args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--aerobot", default=os.path.join(FMU_DIR, "aerobot.fmu"))
-    ap.add_argument("--trivial", default=os.path.join(FMU_DIR, "trivial.fmu"))
+    ap.add_argument("--trivial", default=os.path.join(os.path.dirname(FMU_DIR), "bench", "trivial.fmu"))
     ap.add_argument("--steps", type=int, default=2000, help="doSteps per round (part 1)")
     ap.add_argument("--rounds", type=int, default=7, help="interleaved rounds (part 1)")
     ap.add_argument("--warmup", type=int, default=3600, help="untimed doSteps before the rounds")

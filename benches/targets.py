@@ -11,7 +11,7 @@ its limit. Opt-in: not part of the test suite (timings are not asserted in tests
    doSteps timed alone, the median over them; the median of --runs runs): inputs held,
    limit 0.3 us; one input changing every step, limit 1.0 us.
 
-Usage: benches/targets.py [--aerobot <target>/fmu/aerobot.fmu] [--trivial <target>/fmu/trivial.fmu]
+Usage: benches/targets.py [--aerobot <target>/fmu/aerobot.fmu] [--trivial <target>/bench/trivial.fmu]
        [--runs 3]   (the FMUs as in benches/README.md; needs a C compiler)
 """
 
@@ -73,7 +73,7 @@ def native_medians(aerobot, runs, tmp):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--aerobot", default=os.path.join(FMU_DIR, "aerobot.fmu"))
-    ap.add_argument("--trivial", default=os.path.join(FMU_DIR, "trivial.fmu"))
+    ap.add_argument("--trivial", default=os.path.join(os.path.dirname(FMU_DIR), "bench", "trivial.fmu"))
     ap.add_argument("--runs", type=int, default=3, help="dostep_timing runs (the median is taken)")
     args = ap.parse_args()
     for path in (args.aerobot, args.trivial):

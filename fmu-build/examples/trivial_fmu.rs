@@ -1,5 +1,5 @@
 //! Packages the fmi2 crate's test model (a first-order lag, `src/fmi2/tests/common/lag.rs`,
-//! one `exp` per step) as `<target>/fmu/trivial.fmu`: the "trivial FMU" that
+//! one `exp` per step) as `<target>/bench/trivial.fmu`: the "trivial FMU" that
 //! `benches/fmpy_overhead.py` runs side by side with aerobot.fmu (docs/requirements.md section 7). Both
 //! go through the same FMI layer (crate `fmi2`), so the difference between them is the
 //! aerobot's physics and its larger variable table.
@@ -10,7 +10,7 @@
 //! ```
 //!
 //! LIBRARY defaults to `<target>/release/examples/liblag_fmu.so`, OUT to
-//! `<target>/fmu/trivial.fmu`, where `<target>` is `$CARGO_TARGET_DIR` or `target/`, as for
+//! `<target>/bench/trivial.fmu`, where `<target>` is `$CARGO_TARGET_DIR` or `target/`, as for
 //! `fmu-build` itself (which writes `<target>/fmu/aerobot.fmu`).
 
 #![allow(dead_code)]
@@ -69,7 +69,7 @@ fn main() {
     let library = args.next().map(PathBuf::from).unwrap_or_else(|| {
         target.join("release/examples").join(format!("{MODEL_IDENTIFIER}.{}", library_extension(platform)))
     });
-    let out = args.next().map(PathBuf::from).unwrap_or_else(|| target.join("fmu/trivial.fmu"));
+    let out = args.next().map(PathBuf::from).unwrap_or_else(|| target.join("bench/trivial.fmu"));
     let stem = library.file_stem().and_then(|s| s.to_str()).unwrap_or("");
     if stem != MODEL_IDENTIFIER {
         fail(&format!(
