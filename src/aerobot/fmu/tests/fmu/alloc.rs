@@ -3,19 +3,11 @@
 //! for both environment sources, reading derived outputs or state outputs alone: testkit's
 //! counting global allocator around the C ABI calls.
 
-#[path = "../../../fmi2/tests/common/mod.rs"]
-mod common;
-
-use std::ptr::null;
-
 use aerobot::*;
 use fmi2::ffi::*;
-use fmi2::Fmi2Model;
 
-#[global_allocator]
-static ALLOC: testkit::CountingAllocator = testkit::CountingAllocator;
+use crate::common;
 
-const ENVIRONMENT: fmi2ValueReference = 104;
 const VENT_CMD: fmi2ValueReference = 2;
 const E_IR_DOWN: fmi2ValueReference = 6;
 /// z, v_z, T_ZP, T_SP, m_ZP, m_SP, P_atm, T_atm, free_lift, F_drag_z.
@@ -31,15 +23,8 @@ const STATE_OUTPUTS: [fmi2ValueReference; 5] = [200, 202, 214, 221, 253];
 fn count(environment: i32, changing: bool, steps: usize, outputs: &[fmi2ValueReference]) -> u64 {
     let cap = Box::<common::Capture>::default();
     let cb = common::callbacks(&*cap);
-    let guid = Aerobot::guid(None).expect("the library's GUID");
-    let (n, g) = (common::cstr("alloc"), common::cstr(&guid));
     unsafe {
-        let c = fmi2Instantiate(n.as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &cb, 0, 0);
-        assert!(!c.is_null(), "{:?}", cap.messages());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2SetInteger(c, &ENVIRONMENT, 1, &environment), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        let c = crate::initialized("alloc", environment, &cb, &cap);
         let mut t = 0.0;
         for _ in 0..3600 {
             // fmi2OK also where an envelope passes its rating in the climb (a flag and a

@@ -1,18 +1,13 @@
 //! Outputs read after a doStep through the C ABI: a state output read alone (written from
 //! the state, no evaluation) has the bits it has once every output has been computed.
 
-#[path = "../../../fmi2/tests/common/mod.rs"]
-mod common;
-
-use std::ptr::null;
-
 use aerobot::*;
 use aerobot_physics::simulation::is_state_output;
 use fmi2::ffi::*;
-use fmi2::Fmi2Model;
+
+use crate::common;
 use model_description::{Access, Causality};
 
-const ENVIRONMENT: fmi2ValueReference = 104;
 const VENT_CMD: fmi2ValueReference = 2;
 const Z: fmi2ValueReference = 200;
 
@@ -36,15 +31,8 @@ fn state_outputs_read_alone_are_the_full_sets(environment: i32, steps: usize) {
     assert!(state.contains(&Z));
     let cap = Box::<common::Capture>::default();
     let cb = common::callbacks(&*cap);
-    let guid = Aerobot::guid(None).expect("the library's GUID");
-    let (n, g) = (common::cstr("outputs"), common::cstr(&guid));
     unsafe {
-        let c = fmi2Instantiate(n.as_ptr(), fmi2CoSimulation, g.as_ptr(), null(), &cb, 0, 0);
-        assert!(!c.is_null(), "{:?}", cap.messages());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2SetInteger(c, &ENVIRONMENT, 1, &environment), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        let c = crate::initialized("outputs", environment, &cb, &cap);
         let (mut first, mut after) = (vec![0.0; state.len()], vec![0.0; state.len()]);
         let mut every = vec![0.0; all.len()];
         for i in 0..steps {
