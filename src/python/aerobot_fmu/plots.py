@@ -15,6 +15,13 @@ import numpy as np
 
 from .fmpy_util import start_value
 
+def _save(fig: Any, path: Any, dpi: int) -> None:
+    """Lays out, writes and closes a figure."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    _plt().close(fig)
+
+
 def _plt() -> Any:
     import matplotlib
 
@@ -89,9 +96,7 @@ def default_flight(res: np.ndarray, title: str, path: Any, rating: float | None 
     ax[2].legend(ncol=4)
     for a in ax:
         a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
 def _col(res: np.ndarray, name: str) -> np.ndarray | None:
@@ -119,9 +124,7 @@ def closed_loop(r: np.ndarray, deadband: float, rating: float | None, title: str
     mark_events(ax, h, _col(r, "aerobot.on_ground"), _col(r, "aerobot.sp_burst"))
     for a in ax:
         a.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path, 100)
 
 
 # Units of the Monte Carlo panels.
@@ -166,9 +169,7 @@ def monte_carlo(path: Any, rows: Sequence[Mapping[str, Any]], env: Mapping[str, 
     rate = f", {timing['runs_per_second']:.2f} runs/s" if "runs_per_second" in timing else ""
     fig.suptitle(f"Nevada flight Monte Carlo: {len(rows)} runs ({failed} failed, {burst} burst), "
                  f"{timing['mode']}{rate}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path, 100)
 
 
 def tornado(path: Any, rows: Sequence[Mapping[str, Any]], base: Mapping[str, float], hours: float) -> None:
@@ -189,9 +190,7 @@ def tornado(path: Any, rows: Sequence[Mapping[str, Any]], base: Mapping[str, flo
     ax.set_title("Nevada flight: one-at-a-time sensitivity (+-1 sd; T_offset +-3 K)")
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(True, axis="x", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path, 100)
 
 
 def calibration(path: Any, t: np.ndarray, z_obs: np.ndarray, z_fit: np.ndarray, z_scan: np.ndarray,
@@ -220,9 +219,7 @@ def calibration(path: Any, t: np.ndarray, z_obs: np.ndarray, z_fit: np.ndarray, 
     ax[2].legend(fontsize=8)
     for a in ax:
         a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path, 100)
 
 
 def venus(res: np.ndarray, intervals: Sequence[tuple[str, float, float]], noon_times: Sequence[float], title: str,
@@ -277,9 +274,7 @@ def venus(res: np.ndarray, intervals: Sequence[tuple[str, float, float]], noon_t
     ax_t.set_ylabel("gas superheat [K]")
     ax_t.set_xlabel("time [Earth days]")
     ax_t.legend(loc="upper left", ncol=2)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
 def _shade(ax: Any, schedule: Sequence[tuple[str, float, float]]) -> None:
@@ -317,9 +312,7 @@ def nevada_vent_pump(res: np.ndarray, none: np.ndarray, no_pump: np.ndarray,
     for a in ax:
         _shade(a, schedule)
         a.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
 #: The FMU's `shape_regime` values and their names (docs/model-shape.md, "Regimes").
@@ -345,6 +338,4 @@ def shape_regimes(res: np.ndarray, title: str, path: Any) -> None:
         a.grid(True, alpha=0.3)
         a.legend(fontsize=8, markerscale=6, loc="best")
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    _save(fig, path, 100)
