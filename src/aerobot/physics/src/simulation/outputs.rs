@@ -99,6 +99,13 @@ impl Simulation {
         check_finite(y)?;
         self.ctx().check_state(y)?;
         write_state_outputs(y, o);
+        // A finite state can still give an infinite angle in degrees (a corrupt restored
+        // state); as with every output, that is an error, never a value handed out.
+        for (name, value) in [("lat", o.lat), ("lon", o.lon)] {
+            if !value.is_finite() {
+                return Err(RhsError::NotFinite { name, value });
+            }
+        }
         Ok(())
     }
 
