@@ -44,6 +44,9 @@ use fmu_state::FmuState;
 
 const INSTANCE_MAGIC: u64 = 0x464d_4932_494e_5354; // "FMI2INST"
 
+/// `repr(C)`: the magic is the first 8 bytes, so the check of a foreign or freed handle
+/// reads no further than any pointer to a word of memory allows.
+#[repr(C)]
 pub(crate) struct Instance<M: Fmi2Model> {
     magic: AtomicU64,
     busy: AtomicBool,
